@@ -1,0 +1,63 @@
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace swarmgrid::sim {
+
+struct Counters;
+
+// A fixed disc (bollard) or a robot seen by the sensor.
+struct Disc {
+  double x = 0, y = 0, radius = 0;
+  int group = 0;
+};
+
+// Positional contact resolution (DESIGN §2): two overlapping robots are pushed apart along the
+// line between their centres by exactly the overlap, half each (equal masses); against a fixed
+// bollard the robot takes all of it. Each returns the distance it moved a robot (0 if no
+// contact), which the broad phase adds to that robot's movement bound.
+double resolve_pair(double& xi, double& yi, double& xj, double& yj, double diameter);
+double resolve_fixed(double& x, double& y, const Disc& bollard, double robot_radius);
+
+// Contacts of one physics sub-step: one pass over pairs i < j in index order, then each robot
+// against the bollards, then walls (centres clamped into [r, W - r]).
+//
+// The fast path keeps a list of candidate pairs closer than 2r + margin, processed in the same
+// (i, j) order with the same arithmetic as all-pairs, so it is bit-identical. Each robot carries
+// a bound on how far it is from where it was when the list was built (its net displacement,
+// plus the corrections it receives during the pass). While the two largest bounds sum to less
+// than the margin no unlisted pair can touch; otherwise the list is rebuilt, or, when the bound
+// was broken during the pass itself, the sub-step's pair pass is redone all-pairs from saved
+// positions.
+class ContactSolver {
+ public:
+  static constexpr double kMargin = 4.0;  // cm of slack in the candidate list
+  static constexpr int kMaxPairsPerRobot = 24;
+
+  void init(int robots, double arena, double radius);
+  void solve(std::span<double> x, std::span<double> y, std::span<const Disc> bollards, bool fast,
+             Counters& counters);
+  // Forces a rebuild on the next fast solve (after poses are set from outside).
+  void invalidate() { list_valid_ = false; }
+
+ private:
+  void all_pairs(std::span<double> x, std::span<double> y);
+  bool build_list(std::span<const double> x, std::span<const double> y);
+  double top_two_bounds() const;
+
+  int n_ = 0;
+  double arena_ = 0, radius_ = 0;
+  bool list_valid_ = false;
+  std::vector<uint32_t> pair_i_, pair_j_;  // candidate pairs, sorted by (i, j)
+  size_t pair_count_ = 0;
+  std::vector<double> bound_, saved_x_, saved_y_, built_x_, built_y_;
+  // Uniform grid for building the list: counting sort of robots into cells.
+  int cells_ = 0;
+  double cell_size_ = 0;
+  std::vector<uint32_t> cell_start_, cell_robot_, robot_cell_;
+  std::vector<uint32_t> neighbours_;  // scratch for one robot's j > i, sorted before appending
+};
+
+}  // namespace swarmgrid::sim

@@ -1,0 +1,67 @@
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "sim/contacts.h"
+
+namespace swarmgrid::sim {
+
+struct Counters;
+
+// The e-puck line-of-sight sensor (DESIGN §2): the camera sits on the front edge of the body;
+// the two central pixels (29, right of the heading, and 30, left) each keep the nearest disc
+// drawn on them. I = 1 if either holds a disc of the robot's group, else 2 if both hold discs,
+// else 0 (walls only).
+struct PixelHit {
+  double distance = 0;  // centre distance from the camera
+  int index = -1;       // robot index, or robots + bollard index; -1: nothing drawn
+  int group = -1;
+};
+
+// The beam geometry, shared by the fast and the oracle sensor.
+struct Beam {
+  double footprint = 1.0;  // pixel half-width in units of Δ; 0 = one ideal ray along the heading
+  // Conservative prefilter constants: a disc that can be drawn on either pixel has its centre
+  // within lateral distance (R + d·sin β) of the heading line, β the outermost pixel edge.
+  double sin_beta = 0, one_minus_sin_beta = 1;
+  explicit Beam(double fp = 1.0);
+};
+
+// Tests one disc against both pixels and keeps it where it is nearer than the current hit
+// (ties: lower index). `along`/`lateral` are its centre in the camera frame.
+void draw_disc(PixelHit& right, PixelHit& left, const Beam& beam, double along, double lateral,
+               double radius, int index, int group);
+int classify(const PixelHit& right, const PixelHit& left, int own_group);
+
+class Sensor {
+ public:
+  void init(int robots, double arena, double robot_radius, double footprint);
+  // Fills reading[i] for every robot. `fast` walks a uniform grid outward along each ray;
+  // otherwise every disc is tested (the oracle).
+  void sense(std::span<const double> x, std::span<const double> y, std::span<const double> hc,
+             std::span<const double> hs, std::span<const int8_t> group,
+             std::span<const Disc> bollards, bool fast, std::span<int8_t> reading,
+             Counters& counters);
+
+ private:
+  int sense_one_all(int i, std::span<const double> x, std::span<const double> y, double cx,
+                    double cy, double c, double s, int own, std::span<const int8_t> group,
+                    std::span<const Disc> bollards, Counters& counters) const;
+  int sense_one_grid(int i, std::span<const double> x, std::span<const double> y, double cx,
+                     double cy, double c, double s, int own, std::span<const int8_t> group,
+                     std::span<const Disc> bollards, Counters& counters);
+  void bin(std::span<const double> x, std::span<const double> y);
+
+  int n_ = 0;
+  double arena_ = 0, radius_ = 0;
+  Beam beam_;
+  int cells_ = 0;
+  double cell_size_ = 0, inv_cell_ = 0;
+  std::vector<uint32_t> cell_start_, cell_robot_, robot_cell_;
+  std::vector<uint32_t> stamp_;  // per cell: last query that visited it
+  uint32_t query_ = 0;
+};
+
+}  // namespace swarmgrid::sim

@@ -1,0 +1,7 @@
+include(GoogleTest)
+# One folder of tests per concept; each adds its own executables and labels.
+foreach(dir sim common proto cli service faults)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
