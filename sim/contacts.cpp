@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "sim/world.h"
 
@@ -16,12 +17,16 @@ double resolve_pair(double& xi, double& yi, double& xj, double& yj, double diame
   if (dist2 >= diameter * diameter) return 0;  // strict: touching is not overlapping
   const double dist = std::sqrt(dist2);
   const double half = 0.5 * (diameter - dist);
-  // Coincident centres have no line between them: separate along +x.
-  const double nx = dist > 0 ? dx / dist : 1.0, ny = dist > 0 ? dy / dist : 0.0;
-  xi -= nx * half;
-  yi -= ny * half;
-  xj += nx * half;
-  yj += ny * half;
+  if (dist == 0) {  // coincident centres have no line between them: separate along +x
+    xi -= half;
+    xj += half;
+    return half;
+  }
+  const double k = half / dist;  // the unit normal times the half overlap, in one division
+  xi -= dx * k;
+  yi -= dy * k;
+  xj += dx * k;
+  yj += dy * k;
   return half;
 }
 
@@ -32,9 +37,13 @@ double resolve_fixed(double& x, double& y, const Disc& bollard, double robot_rad
   if (dist2 >= reach * reach) return 0;
   const double dist = std::sqrt(dist2);
   const double push = reach - dist;  // a bollard is immovable: the robot takes all of it
-  const double nx = dist > 0 ? dx / dist : 1.0, ny = dist > 0 ? dy / dist : 0.0;
-  x += nx * push;
-  y += ny * push;
+  if (dist == 0) {
+    x += push;
+    return push;
+  }
+  const double k = push / dist;
+  x += dx * k;
+  y += dy * k;
   return push;
 }
 
@@ -44,83 +53,48 @@ void ContactSolver::init(int robots, double arena, double radius) {
   radius_ = radius;
   list_valid_ = false;
   const size_t capacity = static_cast<size_t>(robots) * kMaxPairsPerRobot;
-  pair_i_.assign(capacity, 0);
-  pair_j_.assign(capacity, 0);
+  pair_key_.assign(capacity, 0);
   pair_count_ = 0;
-  bound_.assign(robots, 0.0);
+  correction_.assign(robots, 0.0);
   saved_x_.assign(robots, 0.0);
   saved_y_.assign(robots, 0.0);
   built_x_.assign(robots, 0.0);
   built_y_.assign(robots, 0.0);
-  // Cells at least as wide as the listing distance, so candidates lie in the 3x3 block.
-  const double reach = 2 * radius + kMargin;
-  cells_ = std::max(1, std::min(1024, static_cast<int>(arena / reach)));
-  cell_size_ = arena / cells_;
-  cell_start_.assign(static_cast<size_t>(cells_) * cells_ + 1, 0);
-  cell_robot_.assign(robots, 0);
-  robot_cell_.assign(robots, 0);
-  neighbours_.assign(robots, 0);
+  by_x_.resize(robots);
+  std::iota(by_x_.begin(), by_x_.end(), 0u);
 }
 
-double ContactSolver::top_two_bounds() const {
-  double first = 0, second = 0;
-  for (int i = 0; i < n_; ++i) {
-    const double b = bound_[i];
-    if (b > first) {
-      second = first;
-      first = b;
-    } else if (b > second) {
-      second = b;
-    }
-  }
-  return first + second;
-}
-
+// Sort and sweep along x: robots stay nearly sorted between builds, so the insertion sort is
+// nearly linear; pairs are then sorted into (i, j) order, the order of the all-pairs pass.
 bool ContactSolver::build_list(std::span<const double> x, std::span<const double> y) {
   const double reach = 2 * radius_ + kMargin;
   const double reach2 = reach * reach;
-  const double inv = 1.0 / cell_size_;
-  auto cell_of = [&](double v) { return std::clamp(static_cast<int>(v * inv), 0, cells_ - 1); };
-  // Counting sort of robots into cells: robots of a cell stay in index order.
-  std::fill(cell_start_.begin(), cell_start_.end(), 0u);
-  for (int i = 0; i < n_; ++i) {
-    robot_cell_[i] = static_cast<uint32_t>(cell_of(y[i]) * cells_ + cell_of(x[i]));
-    ++cell_start_[robot_cell_[i] + 1];
+  for (int a = 1; a < n_; ++a) {
+    const uint32_t v = by_x_[a];
+    int b = a - 1;
+    while (b >= 0 && x[by_x_[b]] > x[v]) {
+      by_x_[b + 1] = by_x_[b];
+      --b;
+    }
+    by_x_[b + 1] = v;
   }
-  for (size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
-  for (int i = 0; i < n_; ++i)
-    cell_robot_[cell_start_[robot_cell_[i]]++] = static_cast<uint32_t>(i);
-  for (size_t c = cell_start_.size() - 1; c > 0; --c) cell_start_[c] = cell_start_[c - 1];
-  cell_start_[0] = 0;
-
   pair_count_ = 0;
-  const size_t capacity = pair_i_.size();
-  for (int i = 0; i < n_; ++i) {
-    const int cx = static_cast<int>(robot_cell_[i] % cells_),
-              cy = static_cast<int>(robot_cell_[i] / cells_);
-    size_t found = 0;
-    for (int gy = std::max(0, cy - 1); gy <= std::min(cells_ - 1, cy + 1); ++gy) {
-      for (int gx = std::max(0, cx - 1); gx <= std::min(cells_ - 1, cx + 1); ++gx) {
-        const size_t c = static_cast<size_t>(gy) * cells_ + gx;
-        for (uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-          const uint32_t j = cell_robot_[k];
-          if (static_cast<int>(j) <= i) continue;
-          const double dx = x[j] - x[i], dy = y[j] - y[i];
-          if (dx * dx + dy * dy < reach2) neighbours_[found++] = j;
-        }
-      }
-    }
-    if (pair_count_ + found > capacity) return false;
-    std::sort(neighbours_.begin(), neighbours_.begin() + static_cast<long>(found));
-    for (size_t k = 0; k < found; ++k) {
-      pair_i_[pair_count_] = static_cast<uint32_t>(i);
-      pair_j_[pair_count_] = neighbours_[k];
-      ++pair_count_;
+  const size_t capacity = pair_key_.size();
+  for (int a = 0; a < n_; ++a) {
+    const uint32_t i = by_x_[a];
+    for (int b = a + 1; b < n_; ++b) {
+      const uint32_t j = by_x_[b];
+      const double dx = x[j] - x[i];
+      if (dx >= reach) break;
+      const double dy = y[j] - y[i];
+      if (dx * dx + dy * dy >= reach2) continue;
+      if (pair_count_ == capacity) return false;
+      pair_key_[pair_count_++] = i < j ? (uint64_t{i} << 32 | j) : (uint64_t{j} << 32 | i);
     }
   }
+  std::sort(pair_key_.begin(), pair_key_.begin() + static_cast<long>(pair_count_));
   std::copy(x.begin(), x.end(), built_x_.begin());
   std::copy(y.begin(), y.end(), built_y_.begin());
-  std::fill(bound_.begin(), bound_.end(), 0.0);
   return true;
 }
 
@@ -135,18 +109,22 @@ void ContactSolver::solve(std::span<double> x, std::span<double> y, std::span<co
   if (!fast) {
     all_pairs(x, y);
   } else {
-    // Unlisted pairs were ≥ 2r + margin apart at the build. Robot i is now at most disp_i from
-    // where it was then; during the pass it moves only by the corrections it receives.
+    // Unlisted pairs were ≥ 2r + margin apart at the build. Each robot is now at most
+    // `largest` from where it was then, and moves during the pass only by the corrections it
+    // receives; so two robots i, j close in by at most 2·largest + c_i + c_j.
+    double largest2 = 0;
     if (list_valid_) {
       for (int i = 0; i < n_; ++i) {
         const double dx = x[i] - built_x_[i], dy = y[i] - built_y_[i];
-        bound_[i] = std::sqrt(dx * dx + dy * dy) * kBoundSlack;
+        largest2 = std::max(largest2, dx * dx + dy * dy);
       }
     }
+    double largest = std::sqrt(largest2) * kBoundSlack;
     // Rebuild at half the margin, leaving the other half for this pass's corrections, so that
     // the all-pairs fallback stays rare.
-    if (!list_valid_ || top_two_bounds() >= 0.5 * kMargin) {
+    if (!list_valid_ || 4 * largest >= kMargin) {
       list_valid_ = build_list(x, y);
+      largest = 0;
       ++counters.pair_list_rebuilds;
       if (!list_valid_) ++counters.pair_list_overflows;
     }
@@ -155,17 +133,35 @@ void ContactSolver::solve(std::span<double> x, std::span<double> y, std::span<co
       std::copy(x.begin(), x.end(), saved_x_.begin());
       std::copy(y.begin(), y.end(), saved_y_.begin());
       const double diameter = 2 * radius_;
+      bool touched = false;
       for (size_t k = 0; k < pair_count_; ++k) {
-        const uint32_t i = pair_i_[k], j = pair_j_[k];
+        const auto i = static_cast<uint32_t>(pair_key_[k] >> 32);
+        const auto j = static_cast<uint32_t>(pair_key_[k]);
         const double moved = resolve_pair(x[i], y[i], x[j], y[j], diameter);
         if (moved > 0) {
-          bound_[i] += moved * kBoundSlack;
-          bound_[j] += moved * kBoundSlack;
+          correction_[i] += moved;
+          correction_[j] += moved;
+          touched = true;
         }
       }
-      // The bounds only grow during the pass, so if no two of them reach the margin now, no
-      // unlisted pair touched at any moment of it: the pass equals the all-pairs pass.
-      if (top_two_bounds() >= kMargin * (1.0 - 1e-9)) {
+      double first = 0, second = 0;  // the two largest corrections of this pass
+      if (touched) {
+        for (int i = 0; i < n_; ++i) {
+          const double c = correction_[i];
+          if (c > first) {
+            second = first;
+            first = c;
+          } else if (c > second) {
+            second = c;
+          }
+          correction_[i] = 0;
+        }
+        first *= kBoundSlack;
+        second *= kBoundSlack;
+      }
+      // The bounds only grow during the pass, so if they hold now they held at every pair of
+      // it: no unlisted pair touched, and the pass equals the all-pairs pass.
+      if (2 * largest + first + second >= kMargin * (1.0 - 1e-9)) {
         std::copy(saved_x_.begin(), saved_x_.end(), x.begin());
         std::copy(saved_y_.begin(), saved_y_.end(), y.begin());
         exact = false;
@@ -177,10 +173,9 @@ void ContactSolver::solve(std::span<double> x, std::span<double> y, std::span<co
       list_valid_ = false;  // rebuild from the corrected positions on the next sub-step
     }
   }
-  for (int i = 0; i < n_; ++i) {
-    for (const Disc& b : bollards) {
-      resolve_fixed(x[i], y[i], b, radius_);
-    }
+  if (!bollards.empty()) {
+    for (int i = 0; i < n_; ++i)
+      for (const Disc& b : bollards) resolve_fixed(x[i], y[i], b, radius_);
   }
   // A robot never ends a sub-step inside a wall.
   const double lo = radius_, hi = arena_ - radius_;

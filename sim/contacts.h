@@ -45,19 +45,16 @@ class ContactSolver {
  private:
   void all_pairs(std::span<double> x, std::span<double> y);
   bool build_list(std::span<const double> x, std::span<const double> y);
-  double top_two_bounds() const;
 
   int n_ = 0;
   double arena_ = 0, radius_ = 0;
   bool list_valid_ = false;
-  std::vector<uint32_t> pair_i_, pair_j_;  // candidate pairs, sorted by (i, j)
+  std::vector<uint64_t> pair_key_;  // candidate pairs as i << 32 | j, sorted: the (i, j) order
   size_t pair_count_ = 0;
-  std::vector<double> bound_, saved_x_, saved_y_, built_x_, built_y_;
-  // Uniform grid for building the list: counting sort of robots into cells.
-  int cells_ = 0;
-  double cell_size_ = 0;
-  std::vector<uint32_t> cell_start_, cell_robot_, robot_cell_;
-  std::vector<uint32_t> neighbours_;  // scratch for one robot's j > i, sorted before appending
+  std::vector<uint32_t> by_x_;             // robots sorted by x for the sweep, kept across builds
+  std::vector<double> built_x_, built_y_;  // positions at the last build
+  std::vector<double> saved_x_, saved_y_;  // positions before the pass, for the fallback
+  std::vector<double> correction_;         // per robot: corrections received in this pass
 };
 
 }  // namespace swarmgrid::sim

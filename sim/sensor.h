@@ -35,33 +35,40 @@ void draw_disc(PixelHit& right, PixelHit& left, const Beam& beam, double along, 
                double radius, int index, int group);
 int classify(const PixelHit& right, const PixelHit& left, int own_group);
 
+// Robots binned into parallel slabs of the arena (columns across x, or rows across y), each
+// slab's robots sorted by the other coordinate. A ray mostly along x crosses the columns one
+// after another and meets, in each, only the robots of one short interval of y.
+struct Slabs {
+  int count = 0;
+  double width = 0, inv_width = 0;
+  std::vector<uint32_t> start;  // robots of slab k: [start[k], start[k + 1])
+  std::vector<uint32_t> robot;  // robot indices, by slab, then by the other coordinate
+  std::vector<double> key;      // the other coordinate, in the same order
+  std::vector<uint32_t> slab_of_robot;
+  void init(int robots, double arena, double target_width);
+  // `across`: the coordinate that picks the slab; `along`: the sorting key.
+  void bin(std::span<const double> across, std::span<const double> along);
+};
+
 class Sensor {
  public:
   void init(int robots, double arena, double robot_radius, double footprint);
-  // Fills reading[i] for every robot. `fast` walks a uniform grid outward along each ray;
-  // otherwise every disc is tested (the oracle).
+  // Fills reading[i] for every robot. `fast` walks the slabs outward along each ray; otherwise
+  // every disc is tested (the oracle).
   void sense(std::span<const double> x, std::span<const double> y, std::span<const double> hc,
              std::span<const double> hs, std::span<const int8_t> group,
              std::span<const Disc> bollards, bool fast, std::span<int8_t> reading,
              Counters& counters);
 
  private:
-  int sense_one_all(int i, std::span<const double> x, std::span<const double> y, double cx,
-                    double cy, double c, double s, int own, std::span<const int8_t> group,
-                    std::span<const Disc> bollards, Counters& counters) const;
-  int sense_one_grid(int i, std::span<const double> x, std::span<const double> y, double cx,
-                     double cy, double c, double s, int own, std::span<const int8_t> group,
-                     std::span<const Disc> bollards, Counters& counters);
-  void bin(std::span<const double> x, std::span<const double> y);
+  struct Query;
+  int sense_one_all(const Query& q, std::span<const Disc> bollards, Counters& counters) const;
+  int sense_one_slabs(const Query& q, std::span<const Disc> bollards, Counters& counters) const;
 
   int n_ = 0;
   double arena_ = 0, radius_ = 0;
   Beam beam_;
-  int cells_ = 0;
-  double cell_size_ = 0, inv_cell_ = 0;
-  std::vector<uint32_t> cell_start_, cell_robot_, robot_cell_;
-  std::vector<uint32_t> stamp_;  // per cell: last query that visited it
-  uint32_t query_ = 0;
+  Slabs columns_, rows_;
 };
 
 }  // namespace swarmgrid::sim
