@@ -13,8 +13,9 @@ option(SWARMGRID_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SWARMGRID_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 # Bit-identical trajectories on every x86-64 machine: no fused multiply-add contraction,
-# no fast-math, no -march=native (DESIGN §2, Determinism).
-add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wpedantic -Wshadow
+# no fast-math, no -march=native (DESIGN §2, Determinism). -fno-math-errno changes no value:
+# it only lets sqrt skip setting errno.
+add_compile_options(-ffp-contract=off -fno-fast-math -fno-math-errno -Wall -Wextra -Wpedantic -Wshadow
                     -Wconversion -Wno-sign-conversion)
 if(SWARMGRID_WERROR)
   add_compile_options(-Werror)
@@ -29,7 +30,7 @@ if(NOT SWARMGRID_GIT_DESCRIBE)
   set(SWARMGRID_GIT_DESCRIBE "${PROJECT_VERSION}")
 endif()
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _build_type_upper)
-set(SWARMGRID_CXX_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_build_type_upper}} -ffp-contract=off -fno-fast-math")
+set(SWARMGRID_CXX_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_build_type_upper}} -ffp-contract=off -fno-fast-math -fno-math-errno")
 string(STRIP "${SWARMGRID_CXX_FLAGS}" SWARMGRID_CXX_FLAGS)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
