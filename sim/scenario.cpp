@@ -1,5 +1,6 @@
 #include "sim/scenario.h"
 
+#include <charconv>
 #include <cmath>
 #include <string>
 
@@ -11,11 +12,11 @@ int64_t Scenario::steps() const {
 
 namespace {
 
+// Shortest text that reads back as the same double, so a message shows the value as given.
 std::string number(double v) {
-  std::string s = std::to_string(v);
-  while (s.size() > 1 && s.back() == '0') s.pop_back();
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  return s;
+  char buffer[32];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
+  return std::string(buffer, end);
 }
 
 }  // namespace
@@ -39,8 +40,10 @@ std::string validate(const Scenario& sc) {
       sc.bollard_radius > sc.arena / 4)
     return "bollard_radius must be positive and at most a quarter of the arena side, not " +
            number(sc.bollard_radius) + ".";
-  if (!std::isfinite(sc.bollard_circle) || sc.bollard_circle < 0 || sc.bollard_circle > 0.5)
-    return "bollard_circle must be a fraction of the arena side from 0 to 0.5, not " +
+  if (!std::isfinite(sc.bollard_circle) || sc.bollard_circle < 0 ||
+      sc.bollard_circle * sc.arena + sc.bollard_radius > sc.arena / 2)
+    return "bollard_circle must be a fraction of the arena side from 0 to (0.5 - "
+           "bollard_radius / arena), so that the bollards lie inside the arena, not " +
            number(sc.bollard_circle) + ".";
   if (!std::isfinite(sc.motor_noise) || sc.motor_noise < 0 || sc.motor_noise >= 1)
     return "motor_noise must be in [0, 1), not " + number(sc.motor_noise) + ".";

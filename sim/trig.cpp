@@ -13,10 +13,14 @@ constexpr double kPio2Hi = 1.57079632673412561417e+00;   // first 33 bits of π/
 constexpr double kPio2Mid = 6.07710050630396597660e-11;  // next 33 bits
 constexpr double kPio2Lo = 2.02226624879595063154e-21;   // the rest
 constexpr double kTwoOverPi = 6.36619772367581382433e-01;
-constexpr double kPio2 = 1.57079632679489661923;
-constexpr double kPio6 = 0.52359877559829887308;
-constexpr double kSqrt3 = 1.73205080756887729353;
-constexpr double kTanPi12 = 0.26794919243112270647;  // tan(π/12) = 2 − √3
+// atan(c) for the reduction points c = 0.5, 1, 1.5, ∞, each as a double plus the remainder
+// (computed to 60 digits), so that adding the base loses no accuracy.
+constexpr double kAtanHi[4] = {0.4636476090008061, 0.7853981633974483, 0.982793723247329,
+                               1.5707963267948966};
+constexpr double kAtanLo[4] = {2.2698777452961687e-17, 3.061616997868383e-17,
+                               1.3903311031230998e-17, 6.123233995736766e-17};
+constexpr double kPiHi = 3.141592653589793, kPiLo = 1.2246467991473532e-16;
+constexpr double kPio2Full = 1.5707963267948966, kPio2FullLo = 6.123233995736766e-17;
 
 // n! is exact in a double for n ≤ 22, so 1/n! is the correctly rounded coefficient.
 constexpr double inv_factorial(int n) {
@@ -38,8 +42,8 @@ constexpr auto kSin =
 // cos: (−1)^k / (2k+4)!  for k = 0..8 (r⁴ … r^20).
 constexpr auto kCos =
     series<9>([](int k) { return (k % 2 ? -1.0 : 1.0) * inv_factorial(2 * k + 4); });
-// atan: (−1)^(k+1) / (2k+3)  for k = 0..13 (t³ … t^29).
-constexpr auto kAtan = series<14>([](int k) { return (k % 2 ? 1.0 : -1.0) / (2 * k + 3); });
+// atan: (−1)^(k+1) / (2k+3)  for k = 0..22 (t³ … t^47).
+constexpr auto kAtan = series<23>([](int k) { return (k % 2 ? 1.0 : -1.0) / (2 * k + 3); });
 
 template <size_t N>
 double horner(const std::array<double, N>& c, double z) {
@@ -70,7 +74,7 @@ int reduce(double x, double& r) {
   return static_cast<int>(static_cast<long long>(k) & 3);
 }
 
-// atan on [0, tan(π/12)]: t − t³/3 + t⁵/5 − … + t^29/29 (first dropped term < 1e-18).
+// atan on |t| ≤ 7/16: t − t³/3 + t⁵/5 − … − t^47/47 (first dropped term < 1e-18).
 double atan_kernel(double t) {
   const double z = t * t;
   return t + t * (z * horner(kAtan, z));
@@ -118,36 +122,48 @@ double cos(double x) {
   return c;
 }
 
+// Reduction points as in fdlibm's s_atan.c (Sun, 1993): atan(a) = atan(c) + atan(t) with
+// t = (a − c)/(1 + a·c), c ∈ {0.5, 1, 1.5, ∞} chosen by a's interval, so that |t| ≤ 7/16 and the
+// base and the result never cancel.
 double atan(double x) {
   if (std::isnan(x)) return x;
-  const bool negative = x < 0;
-  double a = std::fabs(x);
-  double offset = 0;
-  bool complement = false;
-  if (a > 1) {  // atan(a) = π/2 − atan(1/a)
-    a = 1 / a;
-    complement = true;
+  const double a = std::fabs(x);
+  double result;
+  if (a < 7.0 / 16) {
+    result = atan_kernel(a);
+  } else {
+    int id;
+    double t;
+    if (a < 11.0 / 16) {
+      id = 0;
+      t = (2 * a - 1) / (2 + a);
+    } else if (a < 19.0 / 16) {
+      id = 1;
+      t = (a - 1) / (a + 1);
+    } else if (a < 39.0 / 16) {
+      id = 2;
+      t = (a - 1.5) / (1 + 1.5 * a);
+    } else {
+      id = 3;
+      t = -1 / a;
+    }
+    const double z = t * t;
+    result = kAtanHi[id] + (t + (t * (z * horner(kAtan, z)) + kAtanLo[id]));
   }
-  if (a > kTanPi12) {  // atan(a) = π/6 + atan((a√3 − 1)/(a + √3))
-    a = (a * kSqrt3 - 1) / (a + kSqrt3);
-    offset = kPio6;
-  }
-  double result = offset + atan_kernel(a);
-  if (complement) result = kPio2 - result;
-  return negative ? -result : result;
+  return std::signbit(x) ? -result : result;
 }
 
 double atan2(double y, double x) {
   if (std::isnan(x) || std::isnan(y)) return x + y;
-  constexpr double kPi = 3.14159265358979323846;
-  if (x == 0 && y == 0) return std::signbit(x) ? std::copysign(kPi, y) : std::copysign(0.0, y);
-  if (std::fabs(y) > std::fabs(x)) {  // keep the quotient at most 1 for accuracy
+  if (x == 0 && y == 0) return std::signbit(x) ? std::copysign(kPiHi, y) : std::copysign(0.0, y);
+  if (std::fabs(y) > std::fabs(x)) {  // keep the quotient at most 1: π/2 − atan(x/y)
     const double a = atan(x / y);
-    return y > 0 ? kPio2 - a : -kPio2 - a;
+    return y > 0 ? kPio2Full - (a - kPio2FullLo) : -kPio2Full - (a + kPio2FullLo);
   }
   const double a = atan(y / x);
   if (x > 0) return a;
-  return y >= 0 && !std::signbit(y) ? a + kPi : a - kPi;
+  // Left half-plane: a ± π, adding the small part of π first.
+  return std::signbit(y) ? (a - kPiLo) - kPiHi : (a + kPiLo) + kPiHi;
 }
 
 }  // namespace swarmgrid::sim::trig

@@ -59,7 +59,8 @@ class World {
   const Scenario& scenario() const { return scenario_; }
   uint64_t seed() const { return seed_; }
   int64_t step_index() const { return step_; }
-  double time() const { return static_cast<double>(step_) * epuck::kControlPeriod; }
+  // step / 10 rather than step · 0.1, which is exact for every whole number of seconds.
+  double time() const { return static_cast<double>(step_) / epuck::kControlStepsPerSecond; }
   int robots() const { return static_cast<int>(x_.size()); }
   int group_of(int i) const { return group_[i]; }
   std::span<const double> x() const { return x_; }

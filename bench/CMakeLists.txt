@@ -1,0 +1,9 @@
+# Speed is measured here, never asserted in tests.
+add_executable(sim_bench sim_bench.cpp)
+target_link_libraries(sim_bench PRIVATE swarmgrid_sim benchmark::benchmark)
+
+# Coordinator dispatch cost: a no-op job runner over loopback TCP with the store enabled.
+add_executable(dispatch_bench dispatch_bench.cpp)
+target_link_libraries(dispatch_bench PRIVATE swarmgrid_coordinator swarmgrid_worker
+                                             benchmark::benchmark)
+set_target_properties(dispatch_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,0 +1,131 @@
+// Dispatch cost of the coordinator: a whole search over loopback TCP with the SQLite store
+// enabled, served to in-process workers whose job runner does nothing (it returns a well-formed
+// result at once). items_per_second is the coordinator's jobs/s: leases granted, results
+// validated and committed in batches. Issue 3 asks for >= 5,000 jobs/s so that on real jobs
+// (under a second each) dispatch is < 1 % of the time.
+//
+//   build/dispatch_bench --benchmark_counters_tabular=true
+
+#include <benchmark/benchmark.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "common/spec.h"
+#include "common/store.h"
+#include "coordinator/coordinator.h"
+#include "proto/messages.h"
+#include "sim/version.h"
+#include "worker/worker.h"
+
+namespace {
+
+using namespace swarmgrid;
+
+int free_port() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+  socklen_t len = sizeof addr;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  ::close(fd);
+  return ntohs(addr.sin_port);
+}
+
+// A result the coordinator accepts (right seed, steps, group count, sim_version) without
+// simulating anything.
+proto::Result no_op(const proto::Job& job) {
+  proto::Result r;
+  r.lease = job.lease;
+  r.seed = job.seed;
+  r.sim_version = sim::kSimVersion;
+  const auto groups = static_cast<size_t>(job.scenario.at("groups").get<int>());
+  r.steps = std::llround(job.scenario.at("duration").get<double>() / 0.1);
+  r.cost = 1;
+  r.d = r.u = r.pc = 0.5;
+  r.d_groups.assign(groups, 0.1);
+  r.u_groups.assign(groups, 0.2);
+  r.pc_groups.assign(groups, 0.3);
+  return r;
+}
+
+Spec bench_spec(int seeds) {
+  std::ostringstream json;
+  json << R"({"name": "dispatch-bench",
+    "scenario": {"groups": 3, "robots_per_group": 4, "arena": 100.0, "duration": 20.0},
+    "axes": [{"field": "controller.vl2", "from": -1.0, "to": 1.0, "step": 0.02}],
+    "seeds": )"
+       << seeds << "}";
+  return parse_spec(nlohmann::json::parse(json.str()));
+}
+
+void BM_Dispatch(benchmark::State& state) {
+  const int workers = static_cast<int>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  const Spec spec = bench_spec(200);  // 101 cells x 200 seeds = 20,200 jobs
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("swarmgrid-dispatch-bench-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  int64_t jobs = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    const auto db = dir / "bench.db";
+    std::filesystem::remove(db);
+    std::filesystem::remove(dir / "bench.db-wal");
+    std::filesystem::remove(dir / "bench.db-shm");
+    zmq::context_t context(1);
+    const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(free_port());
+    zmq::socket_t router = coordinator::listen(context, endpoint);
+    Store store = Store::open_for_spec(
+        db, spec, current_provenance(proto::kProtocolVersion, "dispatch_bench"));
+    std::atomic<int> stop{0};
+    std::ostringstream quiet;
+    std::vector<std::thread> pool;
+    for (int w = 0; w < workers; ++w) {
+      pool.emplace_back([&, w] {
+        worker::Options o;
+        o.endpoint = endpoint;
+        o.threads = threads;
+        o.name = "bench" + std::to_string(w);
+        std::ostringstream log;
+        worker::run(o, context, stop, log, no_op);
+      });
+    }
+    coordinator::Options options;
+    options.bind = endpoint;
+    options.progress = coordinator::ProgressMode::none;
+    state.ResumeTiming();
+    const coordinator::Summary summary =
+        coordinator::run(std::move(store), std::move(router), options, stop, quiet);
+    state.PauseTiming();
+    stop = 1;
+    for (std::thread& t : pool) t.join();
+    if (summary.done != summary.total) state.SkipWithError("the search did not finish");
+    jobs += summary.total;
+    state.ResumeTiming();
+  }
+  std::filesystem::remove_all(dir);
+  state.SetItemsProcessed(jobs);
+  state.counters["jobs"] = static_cast<double>(jobs) / static_cast<double>(state.iterations());
+}
+
+// {workers, threads per worker}
+BENCHMARK(BM_Dispatch)
+    ->Args({1, 8})
+    ->Args({4, 4})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();

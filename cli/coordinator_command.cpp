@@ -1,0 +1,77 @@
+// `swarmgrid coordinator`: serves a search's jobs to workers over ZeroMQ and stores results.
+
+#include <iostream>
+#include <memory>
+#include <string>
+#include <zmq.hpp>
+
+#include "cli/commands.h"
+#include "cli/service_support.h"
+#include "coordinator/coordinator.h"
+
+namespace swarmgrid::cli {
+namespace {
+
+struct CoordinatorFlags {
+  std::string preset, spec_file, db;
+  coordinator::Options options;
+  std::string progress = "auto";
+};
+
+coordinator::ProgressMode parse_progress(const std::string& text) {
+  if (text == "auto") return coordinator::ProgressMode::automatic;
+  if (text == "bar") return coordinator::ProgressMode::bar;
+  if (text == "lines") return coordinator::ProgressMode::lines;
+  if (text == "none") return coordinator::ProgressMode::none;
+  throw InputError("--progress must be auto, bar, lines or none, not \"" + text + "\".");
+}
+
+int run_coordinator(CoordinatorFlags& f) {
+  f.options.progress = parse_progress(f.progress);
+  const Spec spec = load_search_spec(f.preset, f.spec_file);
+  zmq::context_t context(1);
+  zmq::socket_t router = coordinator::listen(context, f.options.bind);
+  Store store = open_search(f.db, spec, "swarmgrid coordinator", std::cerr);
+  install_stop_signals();
+  std::cerr << "coordinator: listening on " << f.options.bind << std::endl;
+  const coordinator::Summary summary =
+      coordinator::run(std::move(store), std::move(router), f.options, stop_requests(), std::cerr);
+  return summary.exit_code;
+}
+
+}  // namespace
+
+Command add_coordinator_command(CLI::App& app) {
+  auto f = std::make_shared<CoordinatorFlags>();
+  CLI::App* sub = app.add_subcommand(
+      "coordinator", "Serve a search's jobs to workers over ZeroMQ and store their results.");
+  sub->footer(
+      "Start workers with `swarmgrid worker --connect ENDPOINT`. Restarting the coordinator on "
+      "the same --db resumes the search; a spec that only adds axis values or seeds extends it. "
+      "Exit status: 0 all jobs done, 2 bad input, 4 some jobs failed for good, 130 stopped by "
+      "a signal (resumable).");
+  sub->add_option("--preset", f->preset, "A built-in search (`swarmgrid presets`)")
+      ->type_name("NAME");
+  sub->add_option("--spec", f->spec_file, "A search spec file (docs/spec.md)")
+      ->type_name("FILE.json");
+  sub->add_option("--db", f->db, "The results database (created, resumed or extended)")
+      ->type_name("FILE")
+      ->required();
+  sub->add_option("--bind", f->options.bind,
+                  "Endpoint workers connect to: tcp://HOST:PORT or ipc://PATH")
+      ->type_name("ENDPOINT")
+      ->capture_default_str();
+  sub->add_option("--progress", f->progress,
+                  "auto (a bar on a terminal, lines otherwise), bar, lines or none")
+      ->type_name("MODE")
+      ->capture_default_str();
+  // Test knobs, hidden from --help: they make fault tests fast and observable (the Options
+  // structs in coordinator/coordinator.h and worker/worker.h say what each does).
+  sub->add_option("--heartbeat-ms", f->options.heartbeat_ms, "Heartbeat interval")->group("");
+  sub->add_option("--progress-every-ms", f->options.progress_every_ms, "Progress line period")
+      ->group("");
+  sub->add_flag("--verbose", f->options.verbose, "One line per lease")->group("");
+  return Command{sub, [f] { return run_coordinator(*f); }};
+}
+
+}  // namespace swarmgrid::cli

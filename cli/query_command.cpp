@@ -1,0 +1,54 @@
+// `swarmgrid query cells|jobs --db FILE`: per-cell aggregates or raw rows, as a table, CSV or
+// JSON.
+
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "cli/commands.h"
+#include "common/query.h"
+
+namespace swarmgrid::cli {
+namespace {
+
+struct QueryOptions {
+  std::string db;
+  std::string format;
+  bool all = false;
+};
+
+}  // namespace
+
+Command add_query_command(CLI::App& app) {
+  CLI::App* sub = app.add_subcommand("query", "Query a search's results.");
+  sub->require_subcommand(1);
+  auto cells = std::make_shared<QueryOptions>();
+  auto jobs = std::make_shared<QueryOptions>();
+  cells->format = "table";
+  jobs->format = "csv";
+  CLI::App* c = sub->add_subcommand(
+      "cells",
+      "One row per parameter cell: axis columns, n, mean_cost, std_cost (sample), "
+      "sem_cost, min_cost, mean_pc.");
+  c->add_option("--db", cells->db, "The search's SQLite file")->required()->type_name("FILE");
+  c->add_option("--format", cells->format, "table (default), csv or json")->type_name("FORMAT");
+  CLI::App* j = sub->add_subcommand(
+      "jobs", "One row per job with a result: axis columns, seed and every metric.");
+  j->add_option("--db", jobs->db, "The search's SQLite file")->required()->type_name("FILE");
+  j->add_option("--format", jobs->format, "csv (default), json or table")->type_name("FORMAT");
+  j->add_flag("--all", jobs->all, "Include jobs without a result (pending, running, failed)");
+  return Command{sub, [c, cells, jobs] {
+                   if (c->parsed()) {
+                     const Format format = parse_format(cells->format);
+                     Store store = Store::open_existing(cells->db, false);
+                     std::cout << format_table(query_cells(store), format);
+                   } else {
+                     const Format format = parse_format(jobs->format);
+                     Store store = Store::open_existing(jobs->db, false);
+                     std::cout << format_table(query_jobs(store, jobs->all), format);
+                   }
+                   return 0;
+                 }};
+}
+
+}  // namespace swarmgrid::cli

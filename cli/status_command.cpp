@@ -1,0 +1,103 @@
+// `swarmgrid status --db FILE`: where a search stands (works while a coordinator is writing).
+
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "cli/commands.h"
+#include "common/store.h"
+
+namespace swarmgrid::cli {
+namespace {
+
+std::string duration_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const auto s = static_cast<long long>(std::llround(seconds));
+  char buf[64];
+  if (s >= 86400) {
+    std::snprintf(buf, sizeof buf, "%lldd %02lldh", s / 86400, (s % 86400) / 3600);
+  } else if (s >= 3600) {
+    std::snprintf(buf, sizeof buf, "%lldh %02lldm", s / 3600, (s % 3600) / 60);
+  } else if (s >= 60) {
+    std::snprintf(buf, sizeof buf, "%lldm %02llds", s / 60, s % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%llds", s);
+  }
+  return buf;
+}
+
+std::string utc_text(double unix_seconds) {
+  const auto t = static_cast<std::time_t>(unix_seconds);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", &tm);
+  return buf;
+}
+
+int run_status(const std::string& path) {
+  Store store = Store::open_existing(path, false);
+  const SearchInfo info = store.search_info();
+  const Counts c = store.counts();
+  const double now = unix_now();
+  auto pct = [&](int64_t n) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f%%",
+                  c.total ? 100.0 * static_cast<double>(n) / static_cast<double>(c.total) : 0.0);
+    return std::string(buf);
+  };
+  std::cout << "search:   " << info.name << " (" << c.total << " jobs, sim_version "
+            << info.sim_version << ", created " << utc_text(info.created_at) << ")\n";
+  std::cout << "jobs:     " << c.done << " done (" << pct(c.done) << "), " << c.failed
+            << " failed, " << c.leased << " running, " << c.pending << " pending\n";
+  const int64_t left = c.pending + c.leased;
+  if (left == 0) {
+    std::cout << "progress: finished"
+              << (info.finished_at > 0 ? " at " + utc_text(info.finished_at) : "")
+              << (c.failed ? "; " + std::to_string(c.failed) +
+                                 " failed jobs ('swarmgrid retry --db " + path + "' requeues them)"
+                           : "")
+              << "\n";
+  } else {
+    const double rate = store.recent_rate(300);
+    const double idle = now - info.updated_at;
+    if (idle > 60) {
+      std::cout << "progress: no activity for " << duration_text(idle)
+                << " (no coordinator running?); " << left << " jobs left\n";
+    } else if (rate > 0) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.2f", rate);
+      std::cout << "progress: " << buf << " jobs/s over the last minutes, ETA "
+                << duration_text(static_cast<double>(left) / rate) << "\n";
+    } else {
+      std::cout << "progress: running, no rate yet; " << left << " jobs left\n";
+    }
+  }
+  const auto workers = store.workers();
+  if (workers.empty()) {
+    std::cout << "workers:  none seen yet\n";
+  } else {
+    std::cout << "workers (last seen):\n";
+    for (const WorkerRow& w : workers) {
+      std::cout << "  " << w.id << "  host " << w.host << ", " << w.threads << " threads, "
+                << w.results << " results, last seen " << duration_text(now - w.last_seen)
+                << " ago\n";
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command add_status_command(CLI::App& app) {
+  CLI::App* sub = app.add_subcommand(
+      "status", "Show a search's progress: done/failed/pending, ETA, workers last seen.");
+  auto db = std::make_shared<std::string>();
+  sub->add_option("--db", *db, "The search's SQLite file")->required()->type_name("FILE");
+  return Command{sub, [db] { return run_status(*db); }};
+}
+
+}  // namespace swarmgrid::cli

@@ -1,0 +1,75 @@
+// `swarmgrid worker`: a stateless worker that runs a coordinator's jobs on N threads.
+
+#include <iostream>
+#include <memory>
+#include <string>
+#include <zmq.hpp>
+
+#include "cli/commands.h"
+#include "cli/service_support.h"
+#include "worker/worker.h"
+
+namespace swarmgrid::cli {
+namespace {
+
+struct WorkerFlags {
+  worker::Options options;
+  std::string patience = "10m";
+};
+
+int run_worker(WorkerFlags& f) {
+  f.options.patience = parse_duration(f.patience, "--patience");
+  if (f.options.threads < 0) throw InputError("--threads must be 0 (every core) or more.");
+  if (f.options.heartbeat_ms <= 0) throw InputError("--heartbeat-ms must be positive.");
+  install_stop_signals();
+  zmq::context_t context(1);
+  const int code = worker::run(f.options, context, stop_requests(), std::cerr);
+  if (stop_requests().load() >= 2) {
+    // Handed back: the abandoned simulation threads need not finish.
+    std::cerr.flush();
+    std::_Exit(code);
+  }
+  return code;
+}
+
+}  // namespace
+
+Command add_worker_command(CLI::App& app) {
+  auto f = std::make_shared<WorkerFlags>();
+  CLI::App* sub =
+      app.add_subcommand("worker", "Run a coordinator's simulation jobs on this machine's cores.");
+  sub->footer(
+      "The worker keeps exactly --threads jobs in flight. If the coordinator goes silent it "
+      "reconnects with backoff (1 s to 32 s) and gives up after --patience. SIGTERM: finish "
+      "the running jobs, report them, exit (a second SIGTERM hands them back at once). Exit "
+      "status: 0 search finished or stopped, 2 bad input, 3 no coordinator within --patience, "
+      "4 refused by the coordinator.");
+  sub->add_option("--connect", f->options.endpoint,
+                  "The coordinator's endpoint, e.g. tcp://HOST:5555 or ipc://PATH")
+      ->type_name("ENDPOINT")
+      ->required();
+  sub->add_option("--threads", f->options.threads, "Simulation threads (default: every core)")
+      ->type_name("N");
+  sub->add_option("--patience", f->patience,
+                  "How long to keep retrying without a coordinator (e.g. 30s, 10m, 2h)")
+      ->type_name("DURATION")
+      ->capture_default_str();
+  sub->add_option("--name", f->options.name, "Name in the coordinator's log (default host/pid)")
+      ->type_name("NAME");
+  // Test knobs, hidden from --help: they make fault tests fast and observable (the Options
+  // structs in coordinator/coordinator.h and worker/worker.h say what each does).
+  sub->add_option("--heartbeat-ms", f->options.heartbeat_ms, "Heartbeat before WELCOME")->group("");
+  sub->add_option("--backoff-initial-ms", f->options.backoff_initial_ms, "First retry delay")
+      ->group("");
+  sub->add_option("--fake-protocol-version", f->options.protocol_version, "Claim a protocol")
+      ->group("");
+  sub->add_option("--fake-sim-version", f->options.sim_version, "Claim a sim_version")->group("");
+  sub->add_option("--test-job-delay-ms", f->options.job_delay_ms, "Sleep before each job")
+      ->group("");
+  sub->add_option("--test-job-log", f->options.job_log, "Append 'job seed' per simulation")
+      ->group("");
+  sub->add_flag("--verbose", f->options.verbose, "One line per job")->group("");
+  return Command{sub, [f] { return run_worker(*f); }};
+}
+
+}  // namespace swarmgrid::cli

@@ -1,0 +1,26 @@
+# What coordinator, worker and CLI share (DESIGN §1). Add new sources to this list.
+set(SWARMGRID_COMMON_SOURCES
+  decimal.cpp
+  presets.cpp
+  query.cpp
+  scenario_json.cpp
+  spec.cpp
+  store.cpp
+  version.cpp
+)
+
+# Build provenance, baked in at configure time (git describe, compiler, flags).
+configure_file(version_build.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/common/version_build.h
+               @ONLY)
+
+add_library(swarmgrid_common STATIC ${SWARMGRID_COMMON_SOURCES})
+target_include_directories(swarmgrid_common
+  PUBLIC ${CMAKE_SOURCE_DIR}
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(swarmgrid_common PUBLIC swarmgrid_sim nlohmann_json::nlohmann_json)
+
+# The results store and the heatmap (issue 3): SQLite and cairo.
+find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+target_link_libraries(swarmgrid_common PUBLIC SQLite::SQLite3 PRIVATE PkgConfig::CAIRO)

@@ -1,0 +1,701 @@
+#include "common/query.h"
+
+#include <cairo.h>
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace swarmgrid {
+namespace {
+
+using nlohmann::json;
+
+std::string quote_ident(const std::string& name) {
+  return "\"" + name + "\"";
+}
+
+// A small statement wrapper for the read side.
+class Query {
+ public:
+  Query(sqlite3* db, const std::string& sql) : db_(db) {
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt_, nullptr) != SQLITE_OK) {
+      throw std::runtime_error(std::string("SQLite error: ") + sqlite3_errmsg(db) + ".");
+    }
+  }
+  Query(const Query&) = delete;
+  Query& operator=(const Query&) = delete;
+  ~Query() { sqlite3_finalize(stmt_); }
+  bool step() {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    throw std::runtime_error(std::string("SQLite error: ") + sqlite3_errmsg(db_) + ".");
+  }
+  void bind_double(int i, double v) { sqlite3_bind_double(stmt_, i, v); }
+  void bind_int(int i, int64_t v) { sqlite3_bind_int64(stmt_, i, v); }
+  int type(int i) const { return sqlite3_column_type(stmt_, i); }
+  int64_t col_int(int i) const { return sqlite3_column_int64(stmt_, i); }
+  double col_double(int i) const { return sqlite3_column_double(stmt_, i); }
+  std::string col_text(int i) const {
+    const auto* p = sqlite3_column_text(stmt_, i);
+    return p ? reinterpret_cast<const char*>(p) : "";
+  }
+  // Any column as a JSON scalar.
+  json col_json(int i) const {
+    switch (type(i)) {
+      case SQLITE_INTEGER:
+        return col_int(i);
+      case SQLITE_FLOAT:
+        return col_double(i);
+      case SQLITE_NULL:
+        return nullptr;
+      default:
+        return col_text(i);
+    }
+  }
+
+ private:
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+// The exact axis value a jobs column holds (reals were stored as the double of the decimal).
+Value column_value(const Query& q, int i, FieldKind kind) {
+  switch (kind) {
+    case FieldKind::boolean:
+      return Value::of_bool(q.col_int(i) != 0);
+    case FieldKind::integer:
+      return Value::of(Decimal::from_int(q.col_int(i)));
+    case FieldKind::real:
+      break;
+  }
+  return Value::of(Decimal::from_double(q.col_double(i)));
+}
+
+std::string shortest(double v) {
+  char buf[64];
+  auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, p) : std::to_string(v);
+}
+
+std::string scalar_text(const json& v, bool human) {
+  if (v.is_null()) return human ? "-" : "";
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_number_float()) {
+    if (!human) return shortest(v.get<double>());
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v.get<double>());
+    return buf;
+  }
+  if (v.is_number()) return v.dump();
+  if (v.is_string()) return v.get<std::string>();
+  return v.dump();
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// Resolves an axis name (column or field) to its field, or throws naming the choices.
+const AxisField& resolve_field(const Spec& spec, const std::string& name) {
+  if (const AxisField* f = spec.find_field(name)) return *f;
+  std::string names;
+  for (const AxisField* f : spec.fields()) names += (names.empty() ? "" : ", ") + f->column;
+  throw std::invalid_argument("search \"" + spec.name + "\" has no axis \"" + name +
+                              "\" (axes: " + (names.empty() ? "none" : names) + ").");
+}
+
+size_t axis_of(const Spec& spec, const AxisField& field) {
+  for (size_t a = 0; a < spec.axes.size(); ++a) {
+    for (const AxisField& f : spec.axes[a].fields) {
+      if (&f == &field) return a;
+    }
+  }
+  return spec.axes.size();
+}
+
+Value parse_fix_value(const AxisField& f, const std::string& text) {
+  Value v;
+  if (f.kind == FieldKind::boolean) {
+    if (text == "true" || text == "1") return Value::of_bool(true);
+    if (text == "false" || text == "0") return Value::of_bool(false);
+    throw std::invalid_argument("--fix " + f.column + "=" + text + ": give true or false.");
+  }
+  try {
+    v = Value::of(Decimal::parse(text));
+  } catch (const std::invalid_argument&) {
+    throw std::invalid_argument("--fix " + f.column + "=" + text + ": \"" + text +
+                                "\" is not a number.");
+  }
+  if (std::find(f.values.begin(), f.values.end(), v) == f.values.end()) {
+    std::string values;
+    for (const Value& x : f.values) values += (values.empty() ? "" : ", ") + x.str();
+    throw std::invalid_argument("--fix " + f.column + "=" + text + ": axis " + f.column +
+                                " has no value " + text + " (values: " + values + ").");
+  }
+  return v;
+}
+
+// Viridis, sampled at 9 points (matplotlib's published colormap), interpolated linearly.
+void viridis(double t, double& r, double& g, double& b) {
+  static const double kStops[9][3] = {
+      {0.267, 0.005, 0.329}, {0.283, 0.141, 0.458}, {0.254, 0.265, 0.530},
+      {0.207, 0.372, 0.553}, {0.164, 0.471, 0.558}, {0.128, 0.567, 0.551},
+      {0.135, 0.659, 0.518}, {0.267, 0.749, 0.441}, {0.478, 0.821, 0.318}};
+  static const double kTop[3] = {0.993, 0.906, 0.144};
+  t = std::clamp(t, 0.0, 1.0);
+  // 10 stops in all: the 9 above plus the bright yellow end.
+  const double x = t * 9.0;
+  const int i = std::min(8, static_cast<int>(x));
+  const double f = x - i;
+  const double* a = kStops[i];
+  const double* c = i + 1 < 9 ? kStops[i + 1] : kTop;
+  r = a[0] + f * (c[0] - a[0]);
+  g = a[1] + f * (c[1] - a[1]);
+  b = a[2] + f * (c[2] - a[2]);
+}
+
+// "Nice" tick values covering [lo, hi].
+std::vector<double> nice_ticks(double lo, double hi, int target) {
+  std::vector<double> out;
+  if (!(hi > lo)) return {lo};
+  const double raw = (hi - lo) / target;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = mag;
+  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
+    step = m * mag;
+    if (step >= raw) break;
+  }
+  for (double v = std::ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) {
+    out.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
+  }
+  return out;
+}
+
+}  // namespace
+
+Format parse_format(const std::string& text) {
+  if (text == "table") return Format::table;
+  if (text == "csv") return Format::csv;
+  if (text == "json") return Format::json;
+  throw std::invalid_argument("--format must be table, csv or json, not \"" + text + "\".");
+}
+
+std::string format_table(const Table& table, Format format) {
+  std::ostringstream out;
+  switch (format) {
+    case Format::json: {
+      json rows = json::array();
+      for (const auto& row : table.rows) {
+        json object = json::object();
+        for (size_t i = 0; i < table.columns.size(); ++i) object[table.columns[i]] = row[i];
+        rows.push_back(std::move(object));
+      }
+      // ordered keys read better: dump each row with columns in table order.
+      out << "[";
+      for (size_t r = 0; r < table.rows.size(); ++r) {
+        out << (r ? ",\n " : "\n ") << "{";
+        for (size_t i = 0; i < table.columns.size(); ++i) {
+          out << (i ? ", " : "") << json(table.columns[i]).dump() << ": "
+              << table.rows[r][i].dump();
+        }
+        out << "}";
+      }
+      out << (table.rows.empty() ? "]\n" : "\n]\n");
+      break;
+    }
+    case Format::csv: {
+      for (size_t i = 0; i < table.columns.size(); ++i) {
+        out << (i ? "," : "") << csv_field(table.columns[i]);
+      }
+      out << '\n';
+      for (const auto& row : table.rows) {
+        for (size_t i = 0; i < row.size(); ++i) {
+          out << (i ? "," : "") << csv_field(scalar_text(row[i], false));
+        }
+        out << '\n';
+      }
+      break;
+    }
+    case Format::table: {
+      std::vector<std::vector<std::string>> cells;
+      std::vector<size_t> width(table.columns.size());
+      for (size_t i = 0; i < table.columns.size(); ++i) width[i] = table.columns[i].size();
+      for (const auto& row : table.rows) {
+        cells.emplace_back();
+        for (size_t i = 0; i < row.size(); ++i) {
+          cells.back().push_back(scalar_text(row[i], true));
+          width[i] = std::max(width[i], cells.back().back().size());
+        }
+      }
+      auto line = [&](const std::vector<std::string>& fields) {
+        for (size_t i = 0; i < fields.size(); ++i) {
+          if (i) out << "  ";
+          out << std::string(width[i] - fields[i].size(), ' ') << fields[i];
+        }
+        out << '\n';
+      };
+      line(table.columns);
+      for (const auto& row : cells) line(row);
+      break;
+    }
+  }
+  return out.str();
+}
+
+Table query_cells(Store& store) {
+  const Spec& spec = store.spec();
+  const auto fields = spec.fields();
+  Table table;
+  std::string cols;
+  for (const AxisField* f : fields) {
+    table.columns.push_back(f->column);
+    cols += "j." + quote_ident(f->column) + ", ";
+  }
+  for (const char* c : {"n", "mean_cost", "std_cost", "sem_cost", "min_cost", "mean_pc"}) {
+    table.columns.emplace_back(c);
+  }
+  std::string order;
+  for (const AxisField* f : fields)
+    order += (order.empty() ? "" : ", ") + ("j." + quote_ident(f->column));
+  Query q(store.db(), "SELECT " + cols +
+                          "r.cost, r.pc FROM jobs j JOIN results r ON r.job_id = j.id" +
+                          (order.empty() ? "" : " ORDER BY " + order));
+  const int nf = static_cast<int>(fields.size());
+  std::vector<Value> current;
+  std::vector<double> costs, pcs;
+  auto flush = [&]() {
+    if (costs.empty()) return;
+    const auto n = static_cast<double>(costs.size());
+    double sum = 0, sum_pc = 0, lo = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < costs.size(); ++i) {
+      sum += costs[i];
+      sum_pc += pcs[i];
+      lo = std::min(lo, costs[i]);
+    }
+    const double mean = sum / n;
+    std::vector<json> row;
+    for (int i = 0; i < nf; ++i)
+      row.push_back(current[static_cast<size_t>(i)].to_json(fields[static_cast<size_t>(i)]->kind));
+    row.emplace_back(static_cast<int64_t>(costs.size()));
+    row.emplace_back(mean);
+    if (costs.size() > 1) {
+      double ss = 0;
+      for (double c : costs) ss += (c - mean) * (c - mean);
+      const double sd = std::sqrt(ss / (n - 1));
+      row.emplace_back(sd);
+      row.emplace_back(sd / std::sqrt(n));
+    } else {
+      row.emplace_back(nullptr);
+      row.emplace_back(nullptr);
+    }
+    row.emplace_back(lo);
+    row.emplace_back(sum_pc / n);
+    table.rows.push_back(std::move(row));
+    costs.clear();
+    pcs.clear();
+  };
+  while (q.step()) {
+    std::vector<Value> values;
+    for (int i = 0; i < nf; ++i)
+      values.push_back(column_value(q, i, fields[static_cast<size_t>(i)]->kind));
+    if (values != current) {
+      flush();
+      current = std::move(values);
+    }
+    costs.push_back(q.col_double(nf));
+    pcs.push_back(q.col_double(nf + 1));
+  }
+  flush();
+  return table;
+}
+
+Table query_jobs(Store& store, bool include_unfinished) {
+  const Spec& spec = store.spec();
+  const auto fields = spec.fields();
+  Table table;
+  table.columns.emplace_back("id");
+  std::string cols = "j.id, ";
+  for (const AxisField* f : fields) {
+    table.columns.push_back(f->column);
+    cols += "j." + quote_ident(f->column) + ", ";
+  }
+  for (const char* c : {"seed", "state", "attempts", "cost", "d", "u", "pc", "groups", "steps",
+                        "wall_seconds", "worker", "worker_host", "sim_version", "error"}) {
+    table.columns.emplace_back(c);
+  }
+  cols +=
+      "j.seed, j.state, j.attempts, r.cost, r.d, r.u, r.pc, r.groups_json, r.steps, "
+      "r.wall_seconds, r.worker, r.worker_host, r.sim_version, j.error";
+  Query q(store.db(), "SELECT " + cols + " FROM jobs j " +
+                          (include_unfinished ? "LEFT JOIN" : "JOIN") +
+                          " results r ON r.job_id = j.id ORDER BY j.id");
+  const int nf = static_cast<int>(fields.size());
+  while (q.step()) {
+    std::vector<json> row;
+    row.push_back(q.col_int(0));
+    for (int i = 0; i < nf; ++i) {
+      row.push_back(column_value(q, i + 1, fields[static_cast<size_t>(i)]->kind)
+                        .to_json(fields[static_cast<size_t>(i)]->kind));
+    }
+    for (int i = nf + 1; i < static_cast<int>(table.columns.size()); ++i) {
+      json v = q.col_json(i);
+      if (table.columns[static_cast<size_t>(i)] == "groups" && v.is_string()) {
+        v = json::parse(v.get<std::string>());  // an object in JSON output; text in CSV
+      }
+      row.push_back(std::move(v));
+    }
+    table.rows.push_back(std::move(row));
+  }
+  return table;
+}
+
+Heatmap build_heatmap(Store& store, const std::string& x_axis, const std::string& y_axis,
+                      const std::vector<std::pair<std::string, std::string>>& fixed) {
+  const Spec& spec = store.spec();
+  if (spec.axes.size() < 2 && (x_axis.empty() || y_axis.empty())) {
+    throw std::invalid_argument("search \"" + spec.name +
+                                "\" has fewer than two axes; a heatmap needs two.");
+  }
+  const AxisField& fx =
+      resolve_field(spec, x_axis.empty() ? spec.axes[0].fields[0].column : x_axis);
+  const AxisField& fy =
+      resolve_field(spec, y_axis.empty() ? spec.axes[1].fields[0].column : y_axis);
+  const size_t ax = axis_of(spec, fx), ay = axis_of(spec, fy);
+  if (ax == ay) {
+    throw std::invalid_argument(
+        "--x " + fx.column + " and --y " + fy.column +
+        " are the same axis (zipped fields advance together); pick two axes.");
+  }
+  std::string where;
+  std::vector<std::pair<const AxisField*, Value>> conditions;
+  std::vector<bool> pinned(spec.axes.size(), false);
+  for (const auto& [name, text] : fixed) {
+    const AxisField& f = resolve_field(spec, name);
+    const size_t a = axis_of(spec, f);
+    if (a == ax || a == ay) {
+      throw std::invalid_argument("--fix " + name + " pins an axis of the heatmap itself.");
+    }
+    conditions.emplace_back(&f, parse_fix_value(f, text));
+    pinned[a] = true;
+  }
+  for (size_t a = 0; a < spec.axes.size(); ++a) {
+    if (a == ax || a == ay || pinned[a] || spec.axes[a].size() <= 1) continue;
+    const AxisField& f = spec.axes[a].fields[0];
+    throw std::invalid_argument("axis " + f.column + " has " + std::to_string(spec.axes[a].size()) +
+                                " values; pin it with --fix " + f.column + "=" + f.values[0].str() +
+                                " (or another of its values).");
+  }
+  for (size_t i = 0; i < conditions.size(); ++i) {
+    where += " AND j." + quote_ident(conditions[i].first->column) + " = ?" + std::to_string(i + 1);
+  }
+  Heatmap h;
+  h.x_label = fx.column;
+  h.y_label = fy.column;
+  h.x_values = fx.values;
+  h.y_values = fy.values;
+  std::sort(h.x_values.begin(), h.x_values.end());
+  std::sort(h.y_values.begin(), h.y_values.end());
+  const size_t nx = h.x_values.size(), ny = h.y_values.size();
+  std::vector<std::vector<double>> sum(ny, std::vector<double>(nx, 0.0));
+  h.n.assign(ny, std::vector<int64_t>(nx, 0));
+  Query q(store.db(), "SELECT j." + quote_ident(fx.column) + ", j." + quote_ident(fy.column) +
+                          ", r.cost FROM jobs j JOIN results r ON r.job_id = j.id WHERE 1" + where);
+  for (size_t i = 0; i < conditions.size(); ++i) {
+    const AxisField& f = *conditions[i].first;
+    const Value& v = conditions[i].second;
+    if (f.kind == FieldKind::real) {
+      q.bind_double(static_cast<int>(i) + 1, v.number.to_double());
+    } else {
+      q.bind_int(static_cast<int>(i) + 1, v.is_bool ? (v.flag ? 1 : 0) : v.number.to_int());
+    }
+  }
+  int64_t total = 0;
+  while (q.step()) {
+    const Value x = column_value(q, 0, fx.kind), y = column_value(q, 1, fy.kind);
+    const auto ix = static_cast<size_t>(std::lower_bound(h.x_values.begin(), h.x_values.end(), x) -
+                                        h.x_values.begin());
+    const auto iy = static_cast<size_t>(std::lower_bound(h.y_values.begin(), h.y_values.end(), y) -
+                                        h.y_values.begin());
+    if (ix >= nx || iy >= ny) continue;
+    sum[iy][ix] += q.col_double(2);
+    ++h.n[iy][ix];
+    ++total;
+  }
+  if (total == 0) {
+    throw std::invalid_argument(store.path() + " has no results for this heatmap yet.");
+  }
+  h.ln_cost.assign(ny, std::vector<std::optional<double>>(nx));
+  double best = std::numeric_limits<double>::infinity();
+  int64_t nmin = std::numeric_limits<int64_t>::max(), nmax = 0;
+  for (size_t iy = 0; iy < ny; ++iy) {
+    for (size_t ix = 0; ix < nx; ++ix) {
+      if (h.n[iy][ix] == 0) continue;
+      const double mean = sum[iy][ix] / static_cast<double>(h.n[iy][ix]);
+      nmin = std::min(nmin, h.n[iy][ix]);
+      nmax = std::max(nmax, h.n[iy][ix]);
+      if (mean > 0) h.ln_cost[iy][ix] = std::log(mean);
+      if (mean < best) {
+        best = mean;
+        h.best_x = static_cast<int>(ix);
+        h.best_y = static_cast<int>(iy);
+      }
+    }
+  }
+  h.title =
+      spec.name + ": ln(mean cost), " +
+      (nmin == nmax ? std::to_string(nmin) : std::to_string(nmin) + "-" + std::to_string(nmax)) +
+      " seed" + (nmax == 1 ? "" : "s") + " per cell";
+  for (const auto& [f, v] : conditions) h.title += ", " + f->column + " = " + v.str();
+  return h;
+}
+
+void write_heatmap_png(const Heatmap& h, const std::string& path, int width, int height) {
+  const size_t nx = h.x_values.size(), ny = h.y_values.size();
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& row : h.ln_cost) {
+    for (const auto& v : row) {
+      if (v) {
+        lo = std::min(lo, *v);
+        hi = std::max(hi, *v);
+      }
+    }
+  }
+  if (!(hi >= lo)) lo = hi = 0;
+  if (hi == lo) hi = lo + 1;
+
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
+  cairo_t* cr = cairo_create(surface);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+
+  const double left = 95, right = 170, top = 60, bottom = 80;
+  const double cell = std::min((width - left - right) / static_cast<double>(nx),
+                               (height - top - bottom) / static_cast<double>(ny));
+  const double pw = cell * static_cast<double>(nx), ph = cell * static_cast<double>(ny);
+  const double x0 = left + (width - left - right - pw) / 2,
+               y0 = top + (height - top - bottom - ph) / 2;
+
+  auto text_at = [&](const std::string& s, double x, double y, double ax_, double ay_,
+                     double size) {
+    cairo_set_font_size(cr, size);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, s.c_str(), &e);
+    cairo_move_to(cr, x - e.width * ax_ - e.x_bearing, y - e.height * ay_ - e.y_bearing);
+    cairo_show_text(cr, s.c_str());
+  };
+
+  // Cells: x to the right, y upwards (row 0 at the bottom).
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
+  for (size_t iy = 0; iy < ny; ++iy) {
+    for (size_t ix = 0; ix < nx; ++ix) {
+      // Whole-pixel edges shared by neighbours: no antialiased seams between cells.
+      const double cx = std::round(x0 + cell * static_cast<double>(ix));
+      const double cx1 = std::round(x0 + cell * static_cast<double>(ix + 1));
+      const double cy = std::round(y0 + ph - cell * static_cast<double>(iy + 1));
+      const double cy1 = std::round(y0 + ph - cell * static_cast<double>(iy));
+      cairo_rectangle(cr, cx, cy, cx1 - cx, cy1 - cy);
+      if (h.ln_cost[iy][ix]) {
+        double r, g, b;
+        viridis((*h.ln_cost[iy][ix] - lo) / (hi - lo), r, g, b);
+        cairo_set_source_rgb(cr, r, g, b);
+        cairo_fill(cr);
+      } else {
+        cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);  // no result yet
+        cairo_fill(cr);
+        cairo_set_source_rgb(cr, 0.6, 0.6, 0.6);
+        cairo_set_line_width(cr, 1);
+        cairo_move_to(cr, cx, cy1);
+        cairo_line_to(cr, cx1, cy);
+        cairo_stroke(cr);
+      }
+    }
+  }
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
+  // Frame.
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 1.2);
+  cairo_rectangle(cr, x0, y0, pw, ph);
+  cairo_stroke(cr);
+
+  // Best cell: a white ring with a dark outline, visible on any colour.
+  if (h.best_x >= 0) {
+    const double cx = x0 + cell * (h.best_x + 0.5);
+    const double cy = y0 + ph - cell * (h.best_y + 0.5);
+    const double r = std::max(3.0, cell * 0.32);
+    cairo_set_line_width(cr, std::max(2.0, cell * 0.12));
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_arc(cr, cx, cy, r, 0, 2 * M_PI);
+    cairo_stroke_preserve(cr);
+    cairo_set_line_width(cr, std::max(1.0, cell * 0.06));
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_stroke(cr);
+  }
+
+  // Ticks: every value when they fit, else every k-th.
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 1);
+  const size_t kx = std::max<size_t>(1, static_cast<size_t>(std::ceil(34.0 / cell)));
+  const size_t ky = std::max<size_t>(1, static_cast<size_t>(std::ceil(18.0 / cell)));
+  for (size_t ix = 0; ix < nx; ix += kx) {
+    const double cx = x0 + cell * (static_cast<double>(ix) + 0.5);
+    cairo_move_to(cr, cx, y0 + ph);
+    cairo_line_to(cr, cx, y0 + ph + 5);
+    cairo_stroke(cr);
+    text_at(h.x_values[ix].str(), cx, y0 + ph + 8, 0.5, 0.0, 13);
+  }
+  for (size_t iy = 0; iy < ny; iy += ky) {
+    const double cy = y0 + ph - cell * (static_cast<double>(iy) + 0.5);
+    cairo_move_to(cr, x0, cy);
+    cairo_line_to(cr, x0 - 5, cy);
+    cairo_stroke(cr);
+    text_at(h.y_values[iy].str(), x0 - 8, cy, 1.0, 0.5, 13);
+  }
+  // Axis labels and title.
+  text_at(h.x_label, x0 + pw / 2, y0 + ph + 36, 0.5, 0.0, 17);
+  cairo_save(cr);
+  cairo_translate(cr, x0 - 62, y0 + ph / 2);
+  cairo_rotate(cr, -M_PI / 2);
+  text_at(h.y_label, 0, 0, 0.5, 0.5, 17);
+  cairo_restore(cr);
+  text_at(h.title, width / 2.0, 22, 0.5, 0.0, 16);
+
+  // Colour bar.
+  const double bx = x0 + pw + 30, bw = 22, by = y0, bh = ph;
+  for (int i = 0; i < static_cast<int>(bh); ++i) {
+    double r, g, b;
+    viridis(1.0 - i / bh, r, g, b);
+    cairo_set_source_rgb(cr, r, g, b);
+    cairo_rectangle(cr, bx, by + i, bw, 1.5);
+    cairo_fill(cr);
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_rectangle(cr, bx, by, bw, bh);
+  cairo_stroke(cr);
+  for (double t : nice_ticks(lo, hi, 6)) {
+    const double ty = by + bh * (1 - (t - lo) / (hi - lo));
+    cairo_move_to(cr, bx + bw, ty);
+    cairo_line_to(cr, bx + bw + 5, ty);
+    cairo_stroke(cr);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", t);
+    text_at(buf, bx + bw + 8, ty, 0.0, 0.5, 12);
+  }
+  cairo_save(cr);
+  cairo_translate(cr, bx + bw + 62, by + bh / 2);
+  cairo_rotate(cr, M_PI / 2);
+  text_at("ln(mean cost)", 0, 0, 0.5, 0.5, 15);
+  cairo_restore(cr);
+
+  // Best-cell caption under the x label.
+  if (h.best_x >= 0 && h.ln_cost[static_cast<size_t>(h.best_y)][static_cast<size_t>(h.best_x)]) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.3f",
+                  *h.ln_cost[static_cast<size_t>(h.best_y)][static_cast<size_t>(h.best_x)]);
+    text_at("best (ring): " + h.x_label + " = " + h.x_values[static_cast<size_t>(h.best_x)].str() +
+                ", " + h.y_label + " = " + h.y_values[static_cast<size_t>(h.best_y)].str() +
+                ", ln(mean cost) = " + buf,
+            x0 + pw / 2, y0 + ph + 60, 0.5, 0.0, 12);
+  }
+
+  cairo_destroy(cr);
+  cairo_surface_flush(surface);
+  const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
+  cairo_surface_destroy(surface);
+  if (status != CAIRO_STATUS_SUCCESS) {
+    throw std::invalid_argument("cannot write " + path + ": " + cairo_status_to_string(status) +
+                                ".");
+  }
+}
+
+std::string heatmap_ansi(const Heatmap& h) {
+  const size_t nx = h.x_values.size(), ny = h.y_values.size();
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& row : h.ln_cost) {
+    for (const auto& v : row) {
+      if (v) {
+        lo = std::min(lo, *v);
+        hi = std::max(hi, *v);
+      }
+    }
+  }
+  if (!(hi >= lo)) lo = hi = 0;
+  if (hi == lo) hi = lo + 1;
+  // 256-colour cube index of a viridis colour.
+  auto colour = [](double t) {
+    double r, g, b;
+    viridis(t, r, g, b);
+    auto q = [](double c) { return static_cast<int>(std::lround(c * 5)); };
+    return 16 + 36 * q(r) + 6 * q(g) + q(b);
+  };
+  size_t label_w = 0;
+  for (const Value& v : h.y_values) label_w = std::max(label_w, v.str().size());
+  size_t cw = 2;
+  for (const Value& v : h.x_values) cw = std::max(cw, v.str().size() + 1);
+  cw = std::min<size_t>(cw, nx > 12 ? 3 : 5);  // wide grids stay within ~80 columns
+  std::ostringstream out;
+  out << h.title << "\n";
+  out << std::string(label_w, ' ') << "  " << h.y_label << " ↑\n";
+  for (size_t r = ny; r-- > 0;) {
+    std::string label = h.y_values[r].str();
+    out << std::string(label_w - label.size(), ' ') << label << " ";
+    for (size_t ix = 0; ix < nx; ++ix) {
+      const auto& v = h.ln_cost[r][ix];
+      const bool best = static_cast<int>(ix) == h.best_x && static_cast<int>(r) == h.best_y;
+      if (v) {
+        out << "\x1b[48;5;" << colour((*v - lo) / (hi - lo)) << "m";
+        out << (best ? "\x1b[38;5;196m" : "");
+        std::string cellstr(cw, ' ');
+        if (best) cellstr[cw / 2] = '*';
+        out << cellstr << "\x1b[0m";
+      } else {
+        out << std::string(cw / 2, ' ') << '.' << std::string(cw - cw / 2 - 1, ' ');
+      }
+    }
+    out << "\n";
+  }
+  // x labels: as many as fit under their columns.
+  std::string xl(label_w + 1 + nx * cw + 8, ' ');
+  size_t next_free = 0;
+  for (size_t ix = 0; ix < nx; ++ix) {
+    const std::string s = h.x_values[ix].str();
+    const size_t pos = label_w + 1 + ix * cw;
+    if (pos < next_free) continue;
+    xl.replace(pos, s.size(), s);
+    next_free = pos + s.size() + 1;
+  }
+  while (!xl.empty() && xl.back() == ' ') xl.pop_back();
+  out << xl << "\n" << std::string(label_w + 1 + nx * cw / 2, ' ') << h.x_label << " →\n";
+  // Legend.
+  char buf[128];
+  out << "ln(mean cost): ";
+  std::snprintf(buf, sizeof buf, "%.3f ", lo);
+  out << buf;
+  for (int i = 0; i < 10; ++i) out << "\x1b[48;5;" << colour(i / 9.0) << "m  ";
+  std::snprintf(buf, sizeof buf, "\x1b[0m %.3f", hi);
+  out << buf << "   (. = no result)\n";
+  if (h.best_x >= 0) {
+    const auto& v = h.ln_cost[static_cast<size_t>(h.best_y)][static_cast<size_t>(h.best_x)];
+    std::snprintf(buf, sizeof buf, "%.3f", v ? *v : 0.0);
+    out << "best (*): " << h.x_label << " = " << h.x_values[static_cast<size_t>(h.best_x)].str()
+        << ", " << h.y_label << " = " << h.y_values[static_cast<size_t>(h.best_y)].str()
+        << ", ln(mean cost) = " << buf << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace swarmgrid

@@ -1,0 +1,137 @@
+#pragma once
+
+// Search specs (DESIGN §3, issue 3 "Search specs and presets"): a base scenario, axes over
+// scenario fields, seeds; jobs are the cartesian product, numbered deterministically but
+// identified by their axis values and seed (job_key). The JSON format is documented in
+// docs/spec.md.
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/decimal.h"
+#include "sim/scenario.h"
+
+namespace swarmgrid {
+
+// The JSON type of a scenario field, taken from scenario_to_json of the base scenario:
+// integer ("groups"), real ("arena", "controller.vl2") or boolean ("bollards").
+enum class FieldKind { integer, real, boolean };
+
+// One value of an axis: an exact decimal (integer and real fields) or a boolean.
+struct Value {
+  bool is_bool = false;
+  bool flag = false;  // the value when is_bool
+  Decimal number;     // the value otherwise
+
+  static Value of(Decimal d) { return Value{false, false, d}; }
+  static Value of_bool(bool b) { return Value{true, b, {}}; }
+  // "−0.9", "3", "true", "false": used in job keys, tables and terminal output.
+  std::string str() const;
+  // The JSON value for a field of the given kind (real fields always give a JSON float).
+  nlohmann::json to_json(FieldKind kind) const;
+  // Booleans give 0 or 1.
+  double to_double() const;
+
+  friend bool operator==(const Value&, const Value&) = default;
+  // Booleans sort before numbers (never mixed within one field); false < true.
+  friend bool operator<(const Value& a, const Value& b);
+};
+
+// One swept scenario field.
+struct AxisField {
+  std::string field;   // dotted scenario path, e.g. "controller.vl2", "groups"
+  std::string column;  // its column in the jobs table and in query output, e.g. "vl2"
+  FieldKind kind = FieldKind::real;
+  std::vector<Value> values;
+};
+
+// An axis: one field, or several zipped fields whose values advance together (all the same
+// length). size() values along the axis.
+struct Axis {
+  std::vector<AxisField> fields;
+  size_t size() const { return fields.empty() ? 0 : fields.front().values.size(); }
+  bool zipped() const { return fields.size() > 1; }
+};
+
+struct Spec {
+  std::string name;             // [A-Za-z0-9._-]+
+  std::string description;      // free text, optional
+  sim::Scenario base;           // the base scenario (spec key "scenario" applied to the defaults)
+  std::vector<Axis> axes;       // in spec order; the first is the outermost loop
+  std::vector<uint64_t> seeds;  // distinct; "seeds": N means 1..N
+  double series_every = 0;      // simulated seconds between time-series rows; 0: no series
+
+  int64_t cells() const;  // product of the axis sizes (1 with no axes)
+  int64_t jobs() const { return cells() * static_cast<int64_t>(seeds.size()); }
+  // Every swept field in spec order (zipped fields in their zip order).
+  std::vector<const AxisField*> fields() const;
+  // The field whose `field` or `column` equals `name`, nullptr when none.
+  const AxisField* find_field(std::string_view name) const;
+};
+
+// Parses and validates a spec. Throws std::invalid_argument with one sentence naming the
+// offending key (e.g. "spec key axes[1].step must be positive."); `origin` (a file name or
+// "preset demo") prefixes the sentence when not empty.
+Spec parse_spec(const nlohmann::json& json, std::string_view origin = {});
+// The canonical JSON of a spec: every scenario key, axes with explicit "values" lists, seeds as
+// a count when they are 1..N (else a list), series_every when not 0. parse_spec(spec_to_json(s))
+// gives s back.
+nlohmann::json spec_to_json(const Spec& spec);
+// spec_to_json plus top-level "cells" and "jobs" totals (`swarmgrid spec show`). parse_spec
+// accepts these keys and checks that they match.
+nlohmann::json spec_show_json(const Spec& spec);
+
+// Built-in presets (common/presets.cpp).
+struct PresetInfo {
+  std::string name;
+  std::string description;
+};
+std::vector<PresetInfo> presets();
+bool is_preset(std::string_view name);
+// Throws std::invalid_argument "unknown preset NAME; `swarmgrid presets` lists them." otherwise.
+Spec load_preset(std::string_view name);
+// Reads and parses a JSON spec file; a missing or unreadable file or bad JSON is an
+// std::invalid_argument sentence naming the file.
+Spec load_spec_file(const std::string& path);
+// A preset name when it is one, otherwise a file path.
+Spec load_spec(const std::string& name_or_path);
+
+// One job: index in enumeration order, one value per swept field (spec.fields() order), seed.
+// Enumeration: axes in spec order, first axis outermost, seeds innermost:
+//   index = ((i_0 · n_1 + i_1) · n_2 + …) · n_seeds + seed_position.
+struct Job {
+  int64_t index = 0;
+  std::vector<Value> values;
+  uint64_t seed = 0;
+};
+
+std::vector<Job> enumerate_jobs(const Spec& spec);
+// Job `index` of enumerate_jobs(spec) without building the others. Throws std::out_of_range.
+Job job_at(const Spec& spec, int64_t index);
+// Canonical identity of a job: "controller.vl2=-0.9;controller.vr2=1;seed=3" (fields in spec
+// order, values as Value::str()). Jobs keep their key when a spec is extended.
+std::string job_key(const Spec& spec, std::span<const Value> values, uint64_t seed);
+inline std::string job_key(const Spec& spec, const Job& job) {
+  return job_key(spec, job.values, job.seed);
+}
+// The scenario JSON of a job (base scenario with the job's axis values applied), as
+// scenario_to_json writes it: what a worker receives.
+nlohmann::json job_scenario_json(const Spec& spec, std::span<const Value> values);
+// The sim::Scenario of a job: run it with sim::run(job_scenario(spec, job), job.seed,
+// {.series_every = spec.series_every}).
+sim::Scenario job_scenario(const Spec& spec, std::span<const Value> values);
+inline sim::Scenario job_scenario(const Spec& spec, const Job& job) {
+  return job_scenario(spec, job.values);
+}
+
+// Why `stored` cannot be continued with `given`: empty when they are equal or `given` only adds
+// axis values or seeds; otherwise one sentence saying what differs.
+std::string spec_change_error(const Spec& stored, const Spec& given);
+// True when `given` has values or seeds that `stored` lacks (and spec_change_error is empty).
+bool spec_extends(const Spec& stored, const Spec& given);
+
+}  // namespace swarmgrid

@@ -1,0 +1,225 @@
+#pragma once
+
+// The results store (DESIGN §5, issue 3 "The store"): one SQLite file per search, WAL mode,
+// schema version in PRAGMA user_version, documented table by table in docs/schema.md.
+//
+// Threading: a Store owns one SQLite connection and is NOT thread-safe. Use each Store object
+// from one thread at a time (the coordinator's writer thread); other processes (status, query)
+// may open the same file read-only at the same time (WAL lets readers run beside the writer).
+// A writable Store also holds an exclusive advisory lock (flock) on the file for its lifetime,
+// so a second writer is refused with a sentence instead of corrupting the lease state.
+//
+// Errors a user can cause (bad path, foreign file, future schema, changed spec) throw
+// std::invalid_argument with one sentence; SQLite failures afterwards (disk full, I/O) throw
+// std::runtime_error. A failed write leaves the file as it was before the call.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/spec.h"
+#include "sim/run.h"
+
+struct sqlite3;
+
+namespace swarmgrid {
+
+inline constexpr int kStoreSchemaVersion = 1;               // PRAGMA user_version
+inline constexpr int32_t kStoreApplicationId = 0x53475244;  // PRAGMA application_id, "SGRD"
+
+// What the coordinator records about itself for each run (one provenance row per open).
+struct Provenance {
+  std::string release;  // swarmgrid release (BuildInfo::release)
+  int sim_version = 0;  // sim::kSimVersion
+  int protocol_version = 0;
+  std::string compiler;   // BuildInfo::compiler
+  std::string cxx_flags;  // BuildInfo::cxx_flags
+  std::string command_line;
+  std::string host;
+  int64_t pid = 0;
+};
+// build_info(), sim::kSimVersion, gethostname() and getpid() filled in.
+Provenance current_provenance(int protocol_version, std::string command_line);
+
+enum class JobState { pending, leased, done, failed };
+const char* to_string(JobState state);
+
+struct Counts {
+  int64_t total = 0, pending = 0, leased = 0, done = 0, failed = 0;
+};
+
+// One row of the jobs table.
+struct JobRow {
+  int64_t id = 0;  // job index in the store (stable for the life of the file)
+  JobState state = JobState::pending;
+  int attempts = 0;
+  std::string lease_holder;  // empty unless leased
+  std::string error;         // last error reported for the job, empty when none
+};
+
+// A result ready to be committed.
+struct ResultRecord {
+  int64_t job_id = 0;
+  sim::RunResult run;       // cost, final snapshot, steps, seed, sim_version, series
+  double wall_seconds = 0;  // time the worker spent running the job
+  std::string worker;       // worker identity (as in the workers table)
+  std::string worker_host;
+};
+
+// A worker as the coordinator last saw it (workers table; upserted by id).
+struct WorkerSeen {
+  std::string id;
+  std::string host;
+  int threads = 0;
+  int sim_version = 0;
+  int protocol_version = 0;
+  double last_seen = 0;  // unix seconds; 0 means now
+};
+
+// A change of one job's state, applied in order within a batch.
+struct JobUpdate {
+  enum Kind {
+    lease,    // pending → leased to `text` (the holder)
+    release,  // leased → pending, no attempt counted (holder handed it back / run stopped)
+    error,    // attempts += 1, error = `text`; → failed when attempts reach max_attempts,
+              // otherwise → pending
+  };
+  Kind kind = lease;
+  int64_t job_id = 0;
+  std::string text;
+};
+
+// Everything the writer thread has gathered since its last commit; Store::commit writes it in
+// ONE transaction: all of it or (on an exception) none of it.
+struct Batch {
+  std::vector<JobUpdate> updates;     // applied first, in order
+  std::vector<ResultRecord> results;  // then results (job → done)
+  std::vector<WorkerSeen> workers;    // then worker upserts
+  bool empty() const { return updates.empty() && results.empty() && workers.empty(); }
+};
+
+struct BatchReport {
+  int64_t results_committed = 0;
+  std::vector<int64_t> duplicate_results;  // jobs that already had a result: ignored
+  std::vector<int64_t> newly_failed;       // jobs that reached max_attempts in this batch
+};
+
+struct StoreOptions {
+  int max_attempts = 3;  // an error update fails the job when attempts reach this
+  int busy_timeout_ms = 10000;
+};
+
+// How Store::open_for_spec found the file.
+struct OpenReport {
+  enum Kind { created, resumed, extended } kind = created;
+  int64_t jobs_added = 0;  // new job rows (all of them when created)
+  int64_t requeued = 0;    // leased jobs of a dead run put back to pending
+  int64_t run_id = 0;      // this run's provenance row
+};
+
+struct WorkerRow {
+  std::string id, host;
+  int threads = 0, sim_version = 0, protocol_version = 0;
+  double first_seen = 0, last_seen = 0;  // unix seconds
+  int64_t results = 0;                   // results committed from this worker
+};
+
+// Whole-search facts for `swarmgrid status`.
+struct SearchInfo {
+  std::string name;
+  nlohmann::json spec_json;
+  int sim_version = 0;
+  double created_at = 0, updated_at = 0, finished_at = 0;  // unix seconds; 0 = not finished
+};
+
+class Store {
+ public:
+  // For a coordinator: creates the file for `spec`, or opens the search it holds. Same spec →
+  // resume; a spec that only adds axis values or seeds → extend (new jobs only); any other
+  // change → std::invalid_argument saying what differs, and the file is left untouched.
+  // Jobs leased at open belong to a dead run (the lock proves it) and go back to pending.
+  // Inserts a provenance row for this run.
+  static Store open_for_spec(const std::string& path, const Spec& spec,
+                             const Provenance& provenance, const StoreOptions& options = {},
+                             OpenReport* report = nullptr);
+  // For status / query / heatmap (writable = false) and retry (writable = true): opens an
+  // existing swarmgrid file and loads its spec from it. Never creates a file.
+  static Store open_existing(const std::string& path, bool writable,
+                             const StoreOptions& options = {});
+
+  Store(Store&&) noexcept;
+  Store& operator=(Store&&) noexcept;
+  ~Store();
+
+  const Spec& spec() const { return spec_; }
+  const std::string& path() const { return path_; }
+  // Every job by store id: jobs()[i].index == i == jobs.id. After an extension the new jobs
+  // follow the old ones in the new spec's enumeration order, so ids need not follow the
+  // spec's enumeration: always go through this vector (or job_key) to map ids.
+  const std::vector<Job>& jobs() const { return jobs_; }
+  // The store id of a job key; -1 when unknown.
+  int64_t job_id(const std::string& key) const;
+
+  // Pending job ids in id order (what a coordinator queues at start).
+  std::vector<int64_t> pending_jobs();
+  JobRow job_row(int64_t id);
+  Counts counts();
+
+  // Leased → pending for every job (what open_for_spec does at start). Returns how many.
+  int64_t requeue_leased();
+  // Failed → pending with attempts reset to 0 (`swarmgrid retry`). Returns how many.
+  int64_t retry_failed();
+
+  // One transaction; see Batch. Duplicate results are ignored and reported, unknown job ids
+  // and non-finite metrics throw std::invalid_argument (nothing of the batch is written).
+  BatchReport commit(const Batch& batch);
+  // Single-item conveniences (each its own transaction).
+  void lease(int64_t job_id, const std::string& holder);
+  void release(int64_t job_id);
+  bool report_error(int64_t job_id, const std::string& error);  // true when now failed
+  BatchReport commit_results(const std::vector<ResultRecord>& results);
+  void record_workers(const std::vector<WorkerSeen>& workers);
+
+  // Marks this run's provenance row ended (and the search finished when no job is pending or
+  // leased). Called by the destructor too; explicit calls let errors surface.
+  void close_run();
+
+  SearchInfo search_info();
+  std::vector<WorkerRow> workers();
+  // Results per second over the most recent results (up to `window_seconds` before the last
+  // commit); 0 when fewer than two results.
+  double recent_rate(double window_seconds = 300);
+  // Axis columns of the jobs table in spec.fields() order.
+  std::vector<std::string> axis_columns() const;
+
+  // The raw connection for read-only queries (common/query.cpp, tests).
+  sqlite3* db() const { return db_; }
+
+ private:
+  Store() = default;
+  void close_noexcept();
+  struct Statements;  // prepared statements of the hot paths (store.cpp)
+  std::unique_ptr<Statements> stmts_;
+  sqlite3* db_ = nullptr;
+  int lock_fd_ = -1;
+  std::string path_;
+  Spec spec_;
+  std::vector<Job> jobs_;
+  std::vector<std::pair<std::string, int64_t>> keys_;  // sorted (key, id)
+  friend struct StoreAccess;
+  StoreOptions options_;
+  bool writable_ = false;
+  int64_t run_id_ = 0;
+};
+
+// Empty when a result is fit to commit for `job` of `spec` (finite metrics, the job's seed,
+// this build's sim_version, per-group vectors of the spec's group count); otherwise one
+// sentence. The coordinator uses it to validate what a worker sent.
+std::string check_result(const Spec& spec, const Job& job, const sim::RunResult& run);
+
+// Seconds since the Unix epoch, with sub-second precision (the store's time unit).
+double unix_now();
+
+}  // namespace swarmgrid

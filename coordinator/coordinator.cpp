@@ -1,0 +1,515 @@
+#include "coordinator/coordinator.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <deque>
+#include <map>
+#include <ostream>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "coordinator/progress.h"
+#include "coordinator/writer.h"
+#include "proto/wire.h"
+#include "sim/version.h"
+
+namespace swarmgrid::coordinator {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+// How many messages one pass of the loop takes before it dispatches and checks its timers.
+constexpr int kMaxMessagesPerPass = 4096;
+// Workers' last-seen times go to the store this often (for `swarmgrid status`).
+constexpr std::chrono::seconds kWorkersSeenEvery{5};
+
+struct Slot {
+  JobState state = JobState::pending;
+  int attempts = 0;
+  uint64_t token = 0;  // the live lease, when leased
+  std::string holder;  // identity of the worker holding it, when leased
+};
+
+struct Worker {
+  std::string identity;  // ROUTER routing id
+  std::string name, host;
+  int threads = 0;
+  int credit = 0;
+  Clock::time_point last_seen;
+  std::vector<int64_t> leases;
+};
+
+class Scheduler {
+ public:
+  Scheduler(Store store, zmq::socket_t router, const Options& options, std::ostream& log)
+      : options_(options),
+        log_(log),
+        spec_(store.spec()),
+        jobs_(store.jobs()),
+        slots_(jobs_.size()),
+        socket_(std::move(router)),
+        progress_(log, use_bar(options), milliseconds(options.progress_every_ms)),
+        rng_(std::random_device{}()) {
+    const Counts counts = store.counts();
+    summary_.total = static_cast<int64_t>(jobs_.size());
+    summary_.done = counts.done;
+    summary_.failed = counts.failed;
+    // Everything not pending is finished (done or failed); leases of a dead run were put back
+    // to pending when the store was opened.
+    for (Slot& slot : slots_) slot.state = JobState::done;
+    for (int64_t id : store.pending_jobs()) {
+      slots_[static_cast<size_t>(id)].state = JobState::pending;
+      slots_[static_cast<size_t>(id)].attempts = store.job_row(id).attempts;
+      pending_.push_back(id);
+    }
+    next_token_ = rng_();
+
+    writer_.emplace(std::move(store));
+  }
+
+  Summary run(const std::atomic<int>& stop_requests);
+
+ private:
+  static bool use_bar(const Options& options) {
+    if (options.progress == ProgressMode::bar) return true;
+    if (options.progress == ProgressMode::automatic) return ::isatty(STDERR_FILENO) == 1;
+    return false;
+  }
+  milliseconds liveness() const { return milliseconds(options_.heartbeat_ms * proto::kLiveness); }
+  void say(const std::string& line) {
+    if (options_.progress == ProgressMode::none) {
+      log_ << line << std::endl;
+    } else {
+      progress_.log(line);
+    }
+  }
+  ProgressState progress_state() const {
+    ProgressState st{summary_.total, summary_.done, summary_.failed,
+                     static_cast<int>(workers_.size()), 0};
+    for (const auto& [id, w] : workers_) st.threads += w.threads;
+    return st;
+  }
+  bool finished() const { return summary_.done + summary_.failed >= summary_.total; }
+
+  void handle(const proto::Envelope& envelope);
+  void on_ready(const std::string& identity, const proto::Ready& ready);
+  void on_result(Worker& worker, const proto::Result& result);
+  void on_error(Worker& worker, const proto::Error& error);
+  void on_bye(Worker& worker, const proto::Bye& bye);
+  // The lease is live: this worker holds this grant of this job.
+  bool live(const Worker& worker, const proto::Lease& lease) const;
+  void drop_late(const std::string& from, const proto::Lease& lease, const char* what);
+  void release_lease(Worker& worker, int64_t job);
+  // An attempt failed (error reported, worker died): requeue, or fail the job after
+  // max_attempts.
+  void attempt_failed(int64_t job, const std::string& error);
+  void lose_worker(const std::string& identity, const std::string& why);
+  void refuse(const std::string& identity, const std::string& reason, const std::string& who);
+  void dispatch();
+  void heartbeat(Clock::time_point now);
+  void send_done();
+
+  const Options& options_;
+  std::ostream& log_;
+  const Spec spec_;
+  const std::vector<Job> jobs_;
+  std::vector<Slot> slots_;
+  std::deque<int64_t> pending_;
+  std::map<std::string, Worker> workers_;
+  zmq::socket_t socket_;
+  std::optional<Writer> writer_;
+  Progress progress_;
+  std::mt19937_64 rng_;
+  uint64_t next_token_ = 0;
+  Summary summary_;
+  std::vector<std::string> unreachable_;  // workers found gone while sending
+};
+
+bool Scheduler::live(const Worker& worker, const proto::Lease& lease) const {
+  if (lease.job < 0 || lease.job >= static_cast<int64_t>(slots_.size())) return false;
+  const Slot& slot = slots_[static_cast<size_t>(lease.job)];
+  return slot.state == JobState::leased && slot.token == lease.token &&
+         slot.holder == worker.identity;
+}
+
+void Scheduler::drop_late(const std::string& from, const proto::Lease& lease, const char* what) {
+  ++summary_.late_dropped;
+  std::ostringstream line;
+  line << "coordinator: dropped a late or duplicate " << what << " for job " << lease.job
+       << " from " << from << " (" << summary_.late_dropped << " dropped so far)";
+  say(line.str());
+}
+
+void Scheduler::release_lease(Worker& worker, int64_t job) {
+  std::erase(worker.leases, job);
+  Slot& slot = slots_[static_cast<size_t>(job)];
+  slot.holder.clear();
+  slot.token = 0;
+}
+
+void Scheduler::attempt_failed(int64_t job, const std::string& error) {
+  Slot& slot = slots_[static_cast<size_t>(job)];
+  ++slot.attempts;
+  writer_->update(JobUpdate{JobUpdate::error, job, error});
+  if (slot.attempts >= options_.max_attempts) {
+    slot.state = JobState::failed;
+    ++summary_.failed;
+    say("coordinator: job " + std::to_string(job) + " (" + job_key(spec_, jobs_[job]) +
+        ") failed for good after " + std::to_string(slot.attempts) + " attempts: " + error);
+  } else {
+    slot.state = JobState::pending;
+    pending_.push_front(job);  // redo it soon
+  }
+}
+
+void Scheduler::lose_worker(const std::string& identity, const std::string& why) {
+  auto it = workers_.find(identity);
+  if (it == workers_.end()) return;
+  Worker& w = it->second;
+  std::ostringstream line;
+  line << "coordinator: worker " << w.name << " " << why << "; " << w.leases.size()
+       << " job(s) back in the queue";
+  const std::vector<int64_t> leases = w.leases;
+  for (int64_t job : leases) {
+    release_lease(w, job);
+    attempt_failed(job, "worker " + w.name + " " + why + " while running it");
+  }
+  workers_.erase(it);
+  ++summary_.workers_lost;
+  say(line.str());
+}
+
+void Scheduler::refuse(const std::string& identity, const std::string& reason,
+                       const std::string& who) {
+  ++summary_.workers_refused;
+  say("coordinator: refused worker " + who + ": " + reason);
+  proto::send(socket_, proto::Refuse{reason}, identity);
+}
+
+void Scheduler::on_ready(const std::string& identity, const proto::Ready& ready) {
+  const std::string who = ready.worker + " (" + ready.host + ")";
+  if (ready.sim_version != sim::kSimVersion) {
+    refuse(identity,
+           "the worker's simulator version " + std::to_string(ready.sim_version) +
+               " differs from this search's sim_version " + std::to_string(sim::kSimVersion) +
+               "; run a worker built from the same release as the coordinator",
+           who);
+    return;
+  }
+  if (workers_.count(identity)) {
+    // Registering again on the same connection: what it held is no longer being run for us.
+    Worker& old = workers_[identity];
+    for (int64_t job : std::vector<int64_t>(old.leases)) {
+      release_lease(old, job);
+      slots_[static_cast<size_t>(job)].state = JobState::pending;
+      pending_.push_front(job);
+      writer_->update(JobUpdate{JobUpdate::release, job, {}});
+    }
+    workers_.erase(identity);
+  }
+  Worker w;
+  w.identity = identity;
+  w.name = ready.worker;
+  w.host = ready.host;
+  w.threads = ready.threads;
+  w.last_seen = Clock::now();
+  workers_[identity] = w;
+  ++summary_.workers_seen;
+  writer_->worker(
+      WorkerSeen{w.name, w.host, w.threads, ready.sim_version, proto::kProtocolVersion, 0});
+  proto::send(socket_, proto::Welcome{spec_.name, options_.heartbeat_ms}, identity);
+  say("coordinator: worker " + who + " joined with " + std::to_string(w.threads) +
+      (w.threads == 1 ? " thread; " : " threads; ") + std::to_string(workers_.size()) + " live");
+}
+
+void Scheduler::on_result(Worker& worker, const proto::Result& r) {
+  if (!live(worker, r.lease)) {
+    drop_late(worker.name, r.lease, "result");
+    return;
+  }
+  const int64_t job = r.lease.job;
+  ResultRecord record;
+  record.job_id = job;
+  record.run.cost = r.cost;
+  record.run.final.d = r.d;
+  record.run.final.u = r.u;
+  record.run.final.pc = r.pc;
+  record.run.final.d_groups = r.d_groups;
+  record.run.final.u_groups = r.u_groups;
+  record.run.final.pc_groups = r.pc_groups;
+  record.run.steps = r.steps;
+  record.run.seed = r.seed;
+  record.run.sim_version = r.sim_version;
+  for (const proto::SeriesRow& row : r.series) {
+    record.run.series.push_back(sim::SeriesRow{row.t, row.d, row.u, row.pc, row.pc_groups});
+  }
+  record.wall_seconds = r.wall_seconds;
+  record.worker = worker.name;
+  record.worker_host = worker.host;
+  release_lease(worker, job);
+  const std::string invalid = check_result(spec_, jobs_[static_cast<size_t>(job)], record.run);
+  if (!invalid.empty()) {
+    ++summary_.invalid;
+    attempt_failed(job, "worker " + worker.name + " returned an invalid result: " + invalid);
+    return;
+  }
+  slots_[static_cast<size_t>(job)].state = JobState::done;
+  ++summary_.done;
+  ++summary_.results;
+  writer_->result(std::move(record));
+}
+
+void Scheduler::on_error(Worker& worker, const proto::Error& e) {
+  if (!live(worker, e.lease)) {
+    drop_late(worker.name, e.lease, "error report");
+    return;
+  }
+  release_lease(worker, e.lease.job);
+  attempt_failed(e.lease.job, e.error);
+}
+
+void Scheduler::on_bye(Worker& worker, const proto::Bye& bye) {
+  // Whatever it still holds, returned or not, will not be reported: back to the queue, no
+  // attempt counted (it left on purpose).
+  (void)bye;
+  const size_t held = worker.leases.size();
+  for (int64_t job : std::vector<int64_t>(worker.leases)) {
+    release_lease(worker, job);
+    slots_[static_cast<size_t>(job)].state = JobState::pending;
+    pending_.push_front(job);
+    writer_->update(JobUpdate{JobUpdate::release, job, {}});
+  }
+  const std::string name = worker.name;
+  workers_.erase(worker.identity);
+  say("coordinator: worker " + name + " left" +
+      (held ? ", handing back " + std::to_string(held) + " job(s)" : std::string()) + "; " +
+      std::to_string(workers_.size()) + " live");
+}
+
+void Scheduler::handle(const proto::Envelope& envelope) {
+  const std::string& identity = envelope.identity;
+  proto::Message message;
+  try {
+    message = proto::decode(envelope.frames);
+  } catch (const proto::DecodeError& e) {
+    if (e.kind() == proto::DecodeError::Kind::protocol_mismatch) {
+      lose_worker(identity, "changed protocol");
+      refuse(identity,
+             "the worker speaks protocol version " + std::to_string(e.peer_protocol()) +
+                 " and this coordinator speaks protocol version " +
+                 std::to_string(proto::kProtocolVersion) +
+                 "; run a worker built from the same release as the coordinator",
+             "of protocol " + std::to_string(e.peer_protocol()));
+    } else {
+      say(std::string("coordinator: ignored a malformed message: ") + e.what());
+    }
+    return;
+  }
+  if (const auto* ready = std::get_if<proto::Ready>(&message)) {
+    on_ready(identity, *ready);
+    return;
+  }
+  auto it = workers_.find(identity);
+  if (it == workers_.end()) {
+    // Declared dead, or registered with a coordinator that has since restarted.
+    if (const auto* r = std::get_if<proto::Result>(&message)) {
+      drop_late("an unregistered worker", r->lease, "result");
+    } else if (const auto* e = std::get_if<proto::Error>(&message)) {
+      drop_late("an unregistered worker", e->lease, "error report");
+    }
+    if (!std::holds_alternative<proto::Bye>(message)) {
+      proto::send(socket_, proto::Reconnect{"this coordinator does not know the worker"}, identity);
+    }
+    return;
+  }
+  Worker& worker = it->second;
+  worker.last_seen = Clock::now();
+  if (const auto* request = std::get_if<proto::Request>(&message)) {
+    const int room = worker.threads - static_cast<int>(worker.leases.size());
+    worker.credit = std::clamp(worker.credit + request->credit, 0, std::max(room, 0));
+  } else if (const auto* result = std::get_if<proto::Result>(&message)) {
+    on_result(worker, *result);
+  } else if (const auto* error = std::get_if<proto::Error>(&message)) {
+    on_error(worker, *error);
+  } else if (const auto* bye = std::get_if<proto::Bye>(&message)) {
+    on_bye(worker, *bye);
+  }
+  // HEARTBEAT: last_seen is all it changes. Coordinator-bound types only; others are ignored.
+}
+
+void Scheduler::dispatch() {
+  if (pending_.empty()) return;
+  for (auto& [identity, w] : workers_) {
+    while (w.credit > 0 && !pending_.empty()) {
+      const int64_t job = pending_.front();
+      Slot& slot = slots_[static_cast<size_t>(job)];
+      if (slot.state != JobState::pending) {  // stale queue entry
+        pending_.pop_front();
+        continue;
+      }
+      const Job& j = jobs_[static_cast<size_t>(job)];
+      proto::Job message;
+      message.lease = proto::Lease{job, ++next_token_};
+      message.seed = j.seed;
+      message.scenario = job_scenario_json(spec_, j.values);
+      message.series_every = spec_.series_every;
+      const proto::SendStatus status = proto::send(socket_, message, identity);
+      if (status == proto::SendStatus::unreachable) {
+        unreachable_.push_back(identity);
+        break;
+      }
+      if (status == proto::SendStatus::would_block) break;
+      pending_.pop_front();
+      slot.state = JobState::leased;
+      slot.token = message.lease.token;
+      slot.holder = identity;
+      w.leases.push_back(job);
+      --w.credit;
+      ++summary_.dispatched;
+      writer_->update(JobUpdate{JobUpdate::lease, job, w.name});
+      if (options_.verbose) say("coordinator: job " + std::to_string(job) + " -> " + w.name);
+    }
+    if (pending_.empty()) break;
+  }
+}
+
+void Scheduler::heartbeat(Clock::time_point now) {
+  for (auto& [identity, w] : workers_) {
+    if (proto::send(socket_, proto::Heartbeat{}, identity) == proto::SendStatus::unreachable) {
+      unreachable_.push_back(identity);
+    }
+  }
+  std::vector<std::string> silent;
+  for (const auto& [identity, w] : workers_) {
+    if (now - w.last_seen > liveness()) silent.push_back(identity);
+  }
+  for (const std::string& identity : silent) {
+    const auto seconds = std::chrono::duration<double>(now - workers_[identity].last_seen).count();
+    std::ostringstream why;
+    why.precision(1);
+    why << std::fixed << "went silent (" << seconds << " s)";
+    lose_worker(identity, why.str());
+  }
+}
+
+void Scheduler::send_done() {
+  // Give DONE a moment to leave when the socket closes.
+  socket_.set(zmq::sockopt::linger, 1000);
+  for (const auto& [identity, w] : workers_) {
+    proto::send(socket_, proto::Done{"search " + spec_.name + " is finished"}, identity);
+  }
+}
+
+Summary Scheduler::run(const std::atomic<int>& stop_requests) {
+  const auto start = Clock::now();
+  auto next_heartbeat = start + milliseconds(options_.heartbeat_ms);
+  auto next_seen = start + kWorkersSeenEvery;
+  bool interrupted = false;
+  progress_.tick(progress_state(), true);
+
+  while (!finished()) {
+    if (stop_requests.load() > 0) {
+      interrupted = true;
+      break;
+    }
+    if (auto error = writer_->error()) {
+      say("coordinator: " + *error);
+      summary_.exit_code = kExitError;
+      break;
+    }
+    auto now = Clock::now();
+    const auto wait = std::clamp<int64_t>(
+        std::chrono::duration_cast<milliseconds>(next_heartbeat - now).count(), 0, 100);
+    zmq_pollitem_t items[] = {{socket_.handle(), 0, ZMQ_POLLIN, 0}};
+    if (zmq_poll(items, 1, static_cast<long>(wait)) < 0) {
+      if (zmq_errno() == EINTR) continue;
+      throw zmq::error_t();
+    }
+    if (items[0].revents & ZMQ_POLLIN) {
+      proto::Envelope envelope;
+      for (int i = 0; i < kMaxMessagesPerPass && proto::receive(socket_, true, envelope); ++i) {
+        handle(envelope);
+      }
+    }
+    dispatch();
+    now = Clock::now();
+    if (now >= next_heartbeat) {
+      next_heartbeat = now + milliseconds(options_.heartbeat_ms);
+      heartbeat(now);
+    }
+    for (const std::string& identity : unreachable_) lose_worker(identity, "disconnected");
+    unreachable_.clear();
+    if (now >= next_seen) {
+      next_seen = now + kWorkersSeenEvery;
+      for (const auto& [identity, w] : workers_) {
+        writer_->worker(
+            WorkerSeen{w.name, w.host, w.threads, sim::kSimVersion, proto::kProtocolVersion, 0});
+      }
+    }
+    if (options_.progress != ProgressMode::none) progress_.tick(progress_state());
+  }
+
+  if (finished()) send_done();
+  if (interrupted) {
+    int64_t in_flight = 0;
+    for (const auto& [identity, w] : workers_) in_flight += static_cast<int64_t>(w.leases.size());
+    say("coordinator: stopping on a signal: no more jobs handed out; " + std::to_string(in_flight) +
+        " job(s) in flight will run again on resume");
+  }
+  if (options_.progress != ProgressMode::none) progress_.tick(progress_state(), true);
+  progress_.finish();
+  if (auto error = writer_->finish()) {
+    if (summary_.exit_code != kExitError) log_ << "coordinator: " << *error << std::endl;
+    summary_.exit_code = kExitError;
+  }
+  summary_.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  if (summary_.exit_code == kExitDone) {
+    summary_.exit_code = interrupted           ? kExitInterrupted
+                         : summary_.failed > 0 ? kExitJobsFailed
+                                               : kExitDone;
+  }
+
+  std::ostringstream line;
+  line << "coordinator: search " << spec_.name << (interrupted ? " interrupted" : " finished")
+       << ": " << summary_.done << "/" << summary_.total << " done, " << summary_.failed
+       << " failed; this run dispatched " << summary_.dispatched << " job(s), accepted "
+       << summary_.results << " result(s), dropped " << summary_.late_dropped
+       << " late or duplicate result(s), refused " << summary_.workers_refused
+       << " worker(s), lost " << summary_.workers_lost << " worker(s), in "
+       << Progress::duration_text(summary_.seconds);
+  log_ << line.str() << std::endl;
+  if (summary_.failed > 0 && !interrupted) {
+    log_ << "coordinator: " << summary_.failed
+         << " job(s) failed for good; `swarmgrid retry --db FILE` puts them back in the queue"
+         << std::endl;
+  }
+  return summary_;
+}
+
+}  // namespace
+
+zmq::socket_t listen(zmq::context_t& context, const std::string& endpoint) {
+  zmq::socket_t socket(context, zmq::socket_type::router);
+  // A job sent to a worker that is gone fails at once instead of vanishing.
+  socket.set(zmq::sockopt::router_mandatory, 1);
+  socket.set(zmq::sockopt::linger, 0);
+  try {
+    socket.bind(endpoint);
+  } catch (const zmq::error_t& e) {
+    throw std::invalid_argument("cannot listen on " + endpoint + ": " + e.what() + ".");
+  }
+  return socket;
+}
+
+Summary run(Store store, zmq::socket_t router, const Options& options,
+            const std::atomic<int>& stop_requests, std::ostream& log) {
+  Scheduler scheduler(std::move(store), std::move(router), options, log);
+  return scheduler.run(stop_requests);
+}
+
+}  // namespace swarmgrid::coordinator

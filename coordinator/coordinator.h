@@ -1,0 +1,65 @@
+#pragma once
+
+// The coordinator (DESIGN §4, issue 3 "Coordinator"): a ROUTER socket, one poll loop, the job
+// queue and its leases. Workers register with READY; the coordinator leases jobs against the
+// credit each worker asks for, keeps leases alive by heartbeats (both ways, every interval),
+// requeues the leases of a worker silent for kLiveness intervals, counts attempts, validates
+// results and hands them to the store writer thread. The database is the state: a coordinator
+// started on an existing file continues its search (Store::open_for_spec does the resume).
+
+#include <atomic>
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <zmq.hpp>
+
+#include "common/store.h"
+#include "proto/messages.h"
+
+namespace swarmgrid::coordinator {
+
+// Exit codes of `swarmgrid coordinator` (and `swarmgrid run`).
+inline constexpr int kExitDone = 0;           // every job has its result
+inline constexpr int kExitError = 1;          // the store could not be written
+inline constexpr int kExitJobsFailed = 4;     // finished, but some jobs failed for good
+inline constexpr int kExitInterrupted = 130;  // SIGINT/SIGTERM: flushed, resumable
+
+inline constexpr const char* kDefaultBind = "tcp://127.0.0.1:5555";
+
+enum class ProgressMode { automatic, bar, lines, none };
+
+struct Options {
+  std::string bind = kDefaultBind;  // tcp://host:port, ipc://path, inproc://name (for logs)
+  int max_attempts = 3;             // must match the Store's StoreOptions::max_attempts
+  ProgressMode progress = ProgressMode::automatic;  // bar on a terminal, lines otherwise
+  int64_t progress_every_ms = 5000;                 // period of progress lines
+
+  // Test knobs (hidden flags): the heartbeat interval; a worker is dead after kLiveness of them.
+  int64_t heartbeat_ms = proto::kHeartbeatIntervalMs;
+  bool verbose = false;  // one log line per lease
+};
+
+// What one run of the coordinator did (also printed as its last log line).
+struct Summary {
+  int64_t total = 0, done = 0, failed = 0;
+  int64_t dispatched = 0;    // leases granted in this run
+  int64_t results = 0;       // results accepted in this run
+  int64_t late_dropped = 0;  // results for a lease that was no longer live (or unknown)
+  int64_t invalid = 0;       // results refused by validation (counted as attempts)
+  int64_t workers_seen = 0, workers_refused = 0, workers_lost = 0;
+  double seconds = 0;
+  int exit_code = kExitDone;
+};
+
+// The coordinator's ROUTER (ZMQ_ROUTER_MANDATORY on), bound to `endpoint`. Throws
+// std::invalid_argument with a sentence when it cannot bind. Done before the store is opened, so
+// that a bad endpoint never touches the database.
+zmq::socket_t listen(zmq::context_t& context, const std::string& endpoint);
+
+// Runs the search held by `store` on a socket from listen() until every job is done or failed,
+// or `stop_requests` becomes non-zero (stop handing out jobs, flush, return kExitInterrupted).
+// The store moves to the writer thread.
+Summary run(Store store, zmq::socket_t router, const Options& options,
+            const std::atomic<int>& stop_requests, std::ostream& log);
+
+}  // namespace swarmgrid::coordinator
