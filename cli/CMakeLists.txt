@@ -12,6 +12,7 @@ add_executable(swarmgrid
   run_command.cpp
   coordinator_command.cpp
   worker_command.cpp
+  scenario_flags.cpp
 )
 target_link_libraries(swarmgrid PRIVATE swarmgrid_common swarmgrid_proto swarmgrid_sim CLI11::CLI11
                                         nlohmann_json::nlohmann_json)
