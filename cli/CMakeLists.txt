@@ -13,6 +13,8 @@ add_executable(swarmgrid
   coordinator_command.cpp
   worker_command.cpp
   scenario_flags.cpp
+  render_command.cpp
+  report_command.cpp
 )
 target_link_libraries(swarmgrid PRIVATE swarmgrid_common swarmgrid_proto swarmgrid_sim CLI11::CLI11
                                         nlohmann_json::nlohmann_json)

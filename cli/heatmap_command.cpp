@@ -1,5 +1,5 @@
-// `swarmgrid heatmap --db FILE [--out FILE.png]`: the paper's Fig. 1, ln(mean cost) over two
-// axes, as a PNG (cairo) or on the terminal.
+// `swarmgrid heatmap --db FILE [--out FILE.png|FILE.svg]`: the paper's Fig. 1, ln(mean cost) over
+// two axes, as a PNG (cairo) or on the terminal.
 
 #include <iostream>
 #include <memory>
@@ -9,6 +9,7 @@
 
 #include "cli/commands.h"
 #include "common/query.h"
+#include "common/render.h"
 
 namespace swarmgrid::cli {
 namespace {
@@ -36,7 +37,7 @@ int run_heatmap(const HeatmapOptions& o) {
   if (o.out.empty()) {
     std::cout << heatmap_ansi(h);
   } else {
-    write_heatmap_png(h, o.out, o.width, o.height);
+    write_heatmap_figure(h, o.out, o.width, o.height);
     std::cout << "wrote " << o.out << " (" << o.width << "x" << o.height << ")\n";
   }
   return 0;
@@ -49,8 +50,9 @@ Command add_heatmap_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "heatmap", "Draw ln(mean cost) over two axes (the paper's Fig. 1), best cell marked.");
   sub->add_option("--db", o->db, "The search's SQLite file")->required()->type_name("FILE");
-  sub->add_option("--out", o->out, "Write a PNG; without it, draw on the terminal")
-      ->type_name("FILE.png");
+  sub->add_option("--out", o->out,
+                  "Write a PNG or SVG (by extension); without it, draw on the terminal")
+      ->type_name("FILE.png|FILE.svg");
   sub->add_option("--x", o->x, "Axis across (column or field; default: the spec's first)")
       ->type_name("AXIS");
   sub->add_option("--y", o->y, "Axis up (default: the spec's second)")->type_name("AXIS");

@@ -103,7 +103,6 @@ sim::Scenario build_scenario(const ScenarioFlags& o) {
   return s;
 }
 
-
 void add_scenario_flags(CLI::App* sub, ScenarioFlags& f) {
   const sim::Scenario d;
   auto dflt = [](auto value) { return " (default " + nlohmann::json(value).dump() + ")"; };
@@ -114,9 +113,8 @@ void add_scenario_flags(CLI::App* sub, ScenarioFlags& f) {
   f.robots_opt = sub->add_option("--robots-per-group", f.robots_per_group,
                                  "Robots in each group" + dflt(d.robots_per_group))
                      ->type_name("N");
-  f.arena_opt =
-      sub->add_option("--arena", f.arena, "Side of the square arena, cm" + dflt(d.arena))
-          ->type_name("CM");
+  f.arena_opt = sub->add_option("--arena", f.arena, "Side of the square arena, cm" + dflt(d.arena))
+                    ->type_name("CM");
   f.duration_opt = sub->add_option("--duration", f.duration,
                                    "Simulated seconds, a multiple of 0.1" + dflt(d.duration))
                        ->type_name("S");

@@ -3,6 +3,8 @@ set(SWARMGRID_COMMON_SOURCES
   decimal.cpp
   presets.cpp
   query.cpp
+  render.cpp
+  report.cpp
   scenario_json.cpp
   spec.cpp
   store.cpp

@@ -1,6 +1,7 @@
 #include "common/query.h"
 
-#include <cairo.h>
+#include "common/render.h"
+
 #include <sqlite3.h>
 
 #include <algorithm>
@@ -147,42 +148,6 @@ Value parse_fix_value(const AxisField& f, const std::string& text) {
                                 " has no value " + text + " (values: " + values + ").");
   }
   return v;
-}
-
-// Viridis, sampled at 9 points (matplotlib's published colormap), interpolated linearly.
-void viridis(double t, double& r, double& g, double& b) {
-  static const double kStops[9][3] = {
-      {0.267, 0.005, 0.329}, {0.283, 0.141, 0.458}, {0.254, 0.265, 0.530},
-      {0.207, 0.372, 0.553}, {0.164, 0.471, 0.558}, {0.128, 0.567, 0.551},
-      {0.135, 0.659, 0.518}, {0.267, 0.749, 0.441}, {0.478, 0.821, 0.318}};
-  static const double kTop[3] = {0.993, 0.906, 0.144};
-  t = std::clamp(t, 0.0, 1.0);
-  // 10 stops in all: the 9 above plus the bright yellow end.
-  const double x = t * 9.0;
-  const int i = std::min(8, static_cast<int>(x));
-  const double f = x - i;
-  const double* a = kStops[i];
-  const double* c = i + 1 < 9 ? kStops[i + 1] : kTop;
-  r = a[0] + f * (c[0] - a[0]);
-  g = a[1] + f * (c[1] - a[1]);
-  b = a[2] + f * (c[2] - a[2]);
-}
-
-// "Nice" tick values covering [lo, hi].
-std::vector<double> nice_ticks(double lo, double hi, int target) {
-  std::vector<double> out;
-  if (!(hi > lo)) return {lo};
-  const double raw = (hi - lo) / target;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = mag;
-  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
-    step = m * mag;
-    if (step >= raw) break;
-  }
-  for (double v = std::ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) {
-    out.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
-  }
-  return out;
 }
 
 }  // namespace
@@ -463,165 +428,6 @@ Heatmap build_heatmap(Store& store, const std::string& x_axis, const std::string
   return h;
 }
 
-void write_heatmap_png(const Heatmap& h, const std::string& path, int width, int height) {
-  const size_t nx = h.x_values.size(), ny = h.y_values.size();
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const auto& row : h.ln_cost) {
-    for (const auto& v : row) {
-      if (v) {
-        lo = std::min(lo, *v);
-        hi = std::max(hi, *v);
-      }
-    }
-  }
-  if (!(hi >= lo)) lo = hi = 0;
-  if (hi == lo) hi = lo + 1;
-
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
-  cairo_t* cr = cairo_create(surface);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-
-  const double left = 95, right = 170, top = 60, bottom = 80;
-  const double cell = std::min((width - left - right) / static_cast<double>(nx),
-                               (height - top - bottom) / static_cast<double>(ny));
-  const double pw = cell * static_cast<double>(nx), ph = cell * static_cast<double>(ny);
-  const double x0 = left + (width - left - right - pw) / 2,
-               y0 = top + (height - top - bottom - ph) / 2;
-
-  auto text_at = [&](const std::string& s, double x, double y, double ax_, double ay_,
-                     double size) {
-    cairo_set_font_size(cr, size);
-    cairo_text_extents_t e;
-    cairo_text_extents(cr, s.c_str(), &e);
-    cairo_move_to(cr, x - e.width * ax_ - e.x_bearing, y - e.height * ay_ - e.y_bearing);
-    cairo_show_text(cr, s.c_str());
-  };
-
-  // Cells: x to the right, y upwards (row 0 at the bottom).
-  cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
-  for (size_t iy = 0; iy < ny; ++iy) {
-    for (size_t ix = 0; ix < nx; ++ix) {
-      // Whole-pixel edges shared by neighbours: no antialiased seams between cells.
-      const double cx = std::round(x0 + cell * static_cast<double>(ix));
-      const double cx1 = std::round(x0 + cell * static_cast<double>(ix + 1));
-      const double cy = std::round(y0 + ph - cell * static_cast<double>(iy + 1));
-      const double cy1 = std::round(y0 + ph - cell * static_cast<double>(iy));
-      cairo_rectangle(cr, cx, cy, cx1 - cx, cy1 - cy);
-      if (h.ln_cost[iy][ix]) {
-        double r, g, b;
-        viridis((*h.ln_cost[iy][ix] - lo) / (hi - lo), r, g, b);
-        cairo_set_source_rgb(cr, r, g, b);
-        cairo_fill(cr);
-      } else {
-        cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);  // no result yet
-        cairo_fill(cr);
-        cairo_set_source_rgb(cr, 0.6, 0.6, 0.6);
-        cairo_set_line_width(cr, 1);
-        cairo_move_to(cr, cx, cy1);
-        cairo_line_to(cr, cx1, cy);
-        cairo_stroke(cr);
-      }
-    }
-  }
-  cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
-  // Frame.
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_set_line_width(cr, 1.2);
-  cairo_rectangle(cr, x0, y0, pw, ph);
-  cairo_stroke(cr);
-
-  // Best cell: a white ring with a dark outline, visible on any colour.
-  if (h.best_x >= 0) {
-    const double cx = x0 + cell * (h.best_x + 0.5);
-    const double cy = y0 + ph - cell * (h.best_y + 0.5);
-    const double r = std::max(3.0, cell * 0.32);
-    cairo_set_line_width(cr, std::max(2.0, cell * 0.12));
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_arc(cr, cx, cy, r, 0, 2 * M_PI);
-    cairo_stroke_preserve(cr);
-    cairo_set_line_width(cr, std::max(1.0, cell * 0.06));
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_stroke(cr);
-  }
-
-  // Ticks: every value when they fit, else every k-th.
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_set_line_width(cr, 1);
-  const size_t kx = std::max<size_t>(1, static_cast<size_t>(std::ceil(34.0 / cell)));
-  const size_t ky = std::max<size_t>(1, static_cast<size_t>(std::ceil(18.0 / cell)));
-  for (size_t ix = 0; ix < nx; ix += kx) {
-    const double cx = x0 + cell * (static_cast<double>(ix) + 0.5);
-    cairo_move_to(cr, cx, y0 + ph);
-    cairo_line_to(cr, cx, y0 + ph + 5);
-    cairo_stroke(cr);
-    text_at(h.x_values[ix].str(), cx, y0 + ph + 8, 0.5, 0.0, 13);
-  }
-  for (size_t iy = 0; iy < ny; iy += ky) {
-    const double cy = y0 + ph - cell * (static_cast<double>(iy) + 0.5);
-    cairo_move_to(cr, x0, cy);
-    cairo_line_to(cr, x0 - 5, cy);
-    cairo_stroke(cr);
-    text_at(h.y_values[iy].str(), x0 - 8, cy, 1.0, 0.5, 13);
-  }
-  // Axis labels and title.
-  text_at(h.x_label, x0 + pw / 2, y0 + ph + 36, 0.5, 0.0, 17);
-  cairo_save(cr);
-  cairo_translate(cr, x0 - 62, y0 + ph / 2);
-  cairo_rotate(cr, -M_PI / 2);
-  text_at(h.y_label, 0, 0, 0.5, 0.5, 17);
-  cairo_restore(cr);
-  text_at(h.title, width / 2.0, 22, 0.5, 0.0, 16);
-
-  // Colour bar.
-  const double bx = x0 + pw + 30, bw = 22, by = y0, bh = ph;
-  for (int i = 0; i < static_cast<int>(bh); ++i) {
-    double r, g, b;
-    viridis(1.0 - i / bh, r, g, b);
-    cairo_set_source_rgb(cr, r, g, b);
-    cairo_rectangle(cr, bx, by + i, bw, 1.5);
-    cairo_fill(cr);
-  }
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_rectangle(cr, bx, by, bw, bh);
-  cairo_stroke(cr);
-  for (double t : nice_ticks(lo, hi, 6)) {
-    const double ty = by + bh * (1 - (t - lo) / (hi - lo));
-    cairo_move_to(cr, bx + bw, ty);
-    cairo_line_to(cr, bx + bw + 5, ty);
-    cairo_stroke(cr);
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", t);
-    text_at(buf, bx + bw + 8, ty, 0.0, 0.5, 12);
-  }
-  cairo_save(cr);
-  cairo_translate(cr, bx + bw + 62, by + bh / 2);
-  cairo_rotate(cr, M_PI / 2);
-  text_at("ln(mean cost)", 0, 0, 0.5, 0.5, 15);
-  cairo_restore(cr);
-
-  // Best-cell caption under the x label.
-  if (h.best_x >= 0 && h.ln_cost[static_cast<size_t>(h.best_y)][static_cast<size_t>(h.best_x)]) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.3f",
-                  *h.ln_cost[static_cast<size_t>(h.best_y)][static_cast<size_t>(h.best_x)]);
-    text_at("best (ring): " + h.x_label + " = " + h.x_values[static_cast<size_t>(h.best_x)].str() +
-                ", " + h.y_label + " = " + h.y_values[static_cast<size_t>(h.best_y)].str() +
-                ", ln(mean cost) = " + buf,
-            x0 + pw / 2, y0 + ph + 60, 0.5, 0.0, 12);
-  }
-
-  cairo_destroy(cr);
-  cairo_surface_flush(surface);
-  const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
-  cairo_surface_destroy(surface);
-  if (status != CAIRO_STATUS_SUCCESS) {
-    throw std::invalid_argument("cannot write " + path + ": " + cairo_status_to_string(status) +
-                                ".");
-  }
-}
-
 std::string heatmap_ansi(const Heatmap& h) {
   const size_t nx = h.x_values.size(), ny = h.y_values.size();
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -637,10 +443,9 @@ std::string heatmap_ansi(const Heatmap& h) {
   if (hi == lo) hi = lo + 1;
   // 256-colour cube index of a viridis colour.
   auto colour = [](double t) {
-    double r, g, b;
-    viridis(t, r, g, b);
-    auto q = [](double c) { return static_cast<int>(std::lround(c * 5)); };
-    return 16 + 36 * q(r) + 6 * q(g) + q(b);
+    const Rgb c = viridis(t);
+    auto q = [](double v) { return static_cast<int>(std::lround(v * 5)); };
+    return 16 + 36 * q(c.r) + 6 * q(c.g) + q(c.b);
   };
   size_t label_w = 0;
   for (const Value& v : h.y_values) label_w = std::max(label_w, v.str().size());

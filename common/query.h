@@ -45,9 +45,7 @@ struct Heatmap {
 // than one value left unpinned, or a store without results.
 Heatmap build_heatmap(Store& store, const std::string& x_axis, const std::string& y_axis,
                       const std::vector<std::pair<std::string, std::string>>& fixed);
-// Draws the figure with cairo: width × height pixels (the PNG's size).
-void write_heatmap_png(const Heatmap& heatmap, const std::string& path, int width = 900,
-                       int height = 760);
+// The figure itself is drawn by write_heatmap_figure (common/render.h), PNG or SVG.
 // A coloured (ANSI 256-colour) terminal rendering with a legend.
 std::string heatmap_ansi(const Heatmap& heatmap);
 

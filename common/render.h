@@ -35,6 +35,8 @@ struct Rgb {
   double r = 0, g = 0, b = 0;
 };
 Rgb group_colour(int g);
+// The viridis colour map at t in [0, 1] (the heatmaps' colours, on paper and on a terminal).
+Rgb viridis(double t);
 
 // Where the arena square sits inside one panel of `panel_px` × `panel_px` pixels (a title band
 // on top, a margin around): arena point (x, y) in cm maps to pixel

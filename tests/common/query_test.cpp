@@ -1,4 +1,5 @@
 #include "common/query.h"
+#include "common/render.h"
 
 #include <cairo.h>
 #include <gtest/gtest.h>
@@ -172,7 +173,7 @@ TEST(Heatmap, WritesAPngOfTheExpectedSize) {
   Filled f;
   const Heatmap h = build_heatmap(f.store, "vl2", "vr2", {});
   const std::string png = f.dir.file("fig1.png");
-  write_heatmap_png(h, png, 640, 520);
+  write_heatmap_figure(h, png, 640, 520);
   cairo_surface_t* s = cairo_image_surface_create_from_png(png.c_str());
   ASSERT_EQ(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
   EXPECT_EQ(cairo_image_surface_get_width(s), 640);
@@ -189,7 +190,7 @@ TEST(Heatmap, WritesAPngOfTheExpectedSize) {
   }
   EXPECT_GT(colours.size(), 20u);
   cairo_surface_destroy(s);
-  EXPECT_THROW(write_heatmap_png(h, f.dir.file("no/such/dir.png")), std::invalid_argument);
+  EXPECT_THROW(write_heatmap_figure(h, f.dir.file("no/such/dir.png")), std::invalid_argument);
 }
 
 }  // namespace

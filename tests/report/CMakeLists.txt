@@ -1,0 +1,13 @@
+# `swarmgrid report` and `swarmgrid render` (issue 4): the library on databases built in the
+# test, and the commands as real processes. Nothing binary is committed: every database and
+# image is made in a temp directory.
+find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+add_executable(report_test report_test.cpp)
+target_link_libraries(report_test PRIVATE swarmgrid_common SQLite::SQLite3 PkgConfig::CAIRO
+                                          GTest::gtest_main)
+target_compile_definitions(report_test PRIVATE SWARMGRID_EXE="$<TARGET_FILE:swarmgrid>")
+add_dependencies(report_test swarmgrid)
+gtest_discover_tests(report_test PROPERTIES LABELS report)
