@@ -55,3 +55,5 @@ if(SWARMGRID_BUILD_BENCH)
     add_subdirectory(bench)
   endif()
 endif()
+
+include(cmake/packaging.cmake)

@@ -12,6 +12,7 @@ add_executable(swarmgrid
   run_command.cpp
   coordinator_command.cpp
   worker_command.cpp
+  keygen_command.cpp
   scenario_flags.cpp
   render_command.cpp
   report_command.cpp

@@ -35,6 +35,7 @@ Command add_retry_command(CLI::App& app);
 Command add_run_command(CLI::App& app);
 Command add_coordinator_command(CLI::App& app);
 Command add_worker_command(CLI::App& app);
+Command add_keygen_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
 Command add_report_command(CLI::App& app);
 

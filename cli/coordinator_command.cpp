@@ -2,12 +2,15 @@
 
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <set>
 #include <string>
 #include <zmq.hpp>
 
 #include "cli/commands.h"
 #include "cli/service_support.h"
 #include "coordinator/coordinator.h"
+#include "coordinator/zap.h"
 
 namespace swarmgrid::cli {
 namespace {
@@ -16,6 +19,8 @@ struct CoordinatorFlags {
   std::string preset, spec_file, db;
   coordinator::Options options;
   std::string progress = "auto";
+  std::string curve_secret, allow;
+  bool insecure = false;
 };
 
 coordinator::ProgressMode parse_progress(const std::string& text) {
@@ -29,11 +34,33 @@ coordinator::ProgressMode parse_progress(const std::string& text) {
 int run_coordinator(CoordinatorFlags& f) {
   f.options.progress = parse_progress(f.progress);
   const Spec spec = load_search_spec(f.preset, f.spec_file);
+  if (f.curve_secret.empty() != f.allow.empty()) {
+    throw InputError("give both --curve-secret and --allow, or neither.");
+  }
+  const bool curve = !f.curve_secret.empty();
+  const std::string refusal =
+      coordinator::plaintext_bind_refusal(f.options.bind, curve, f.insecure);
+  if (!refusal.empty()) throw InputError(refusal);
+  std::optional<proto::CurvePair> keys;
+  std::set<std::string> allowed;
+  if (curve) {
+    if (!proto::curve_available()) {
+      throw InputError("this libzmq was built without CURVE, so --curve-secret cannot be used.");
+    }
+    keys = proto::read_curve_secret(f.curve_secret);
+    allowed = proto::read_allow_list(f.allow);
+  }
   zmq::context_t context(1);
-  zmq::socket_t router = coordinator::listen(context, f.options.bind);
+  // Before the socket binds, so that every handshake is checked.
+  std::optional<coordinator::ZapHandler> zap;
+  if (curve) zap.emplace(context, allowed, std::cerr);
+  zmq::socket_t router = coordinator::listen(context, f.options.bind, keys ? &*keys : nullptr);
   Store store = open_search(f.db, spec, "swarmgrid coordinator", std::cerr);
   install_stop_signals();
-  std::cerr << "coordinator: listening on " << f.options.bind << std::endl;
+  std::cerr << "coordinator: listening on " << f.options.bind
+            << (curve ? " with CURVE, " + std::to_string(allowed.size()) + " allowed key(s)"
+                      : std::string())
+            << std::endl;
   const coordinator::Summary summary =
       coordinator::run(std::move(store), std::move(router), f.options, stop_requests(), std::cerr);
   return summary.exit_code;
@@ -61,6 +88,16 @@ Command add_coordinator_command(CLI::App& app) {
                   "Endpoint workers connect to: tcp://HOST:PORT or ipc://PATH")
       ->type_name("ENDPOINT")
       ->capture_default_str();
+  sub->add_option("--curve-secret", f->curve_secret,
+                  "The coordinator's CURVE secret key file (swarmgrid keygen): encrypt and "
+                  "authenticate")
+      ->type_name("FILE");
+  sub->add_option("--allow", f->allow,
+                  "Workers' public keys: a directory of *.key files or a file of z85 keys, one "
+                  "a line")
+      ->type_name("DIR_OR_FILE");
+  sub->add_flag("--insecure", f->insecure,
+                "Serve a non-loopback endpoint without CURVE (anyone reaching it can join)");
   sub->add_option("--progress", f->progress,
                   "auto (a bar on a terminal, lines otherwise), bar, lines or none")
       ->type_name("MODE")

@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
       swarmgrid::cli::add_run_command(app),
       swarmgrid::cli::add_coordinator_command(app),
       swarmgrid::cli::add_worker_command(app),
+      swarmgrid::cli::add_keygen_command(app),
       swarmgrid::cli::add_render_command(app),
       swarmgrid::cli::add_report_command(app),
   };

@@ -27,7 +27,10 @@ struct RunFlags {
 };
 
 int run_run(RunFlags& f) {
-  if (f.threads < 0) throw InputError("--threads must be 0 (every core) or more.");
+  if (f.threads < 0 || f.threads > proto::kMaxThreads) {
+    throw InputError("--threads must be from 0 (every core) to " +
+                     std::to_string(proto::kMaxThreads) + ".");
+  }
   if (f.progress == "auto") {
     f.coordinator.progress = coordinator::ProgressMode::automatic;
   } else if (f.progress == "bar") {

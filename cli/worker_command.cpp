@@ -15,12 +15,26 @@ namespace {
 struct WorkerFlags {
   worker::Options options;
   std::string patience = "10m";
+  std::string curve_secret, coordinator_key;
 };
 
 int run_worker(WorkerFlags& f) {
   f.options.patience = parse_duration(f.patience, "--patience");
-  if (f.options.threads < 0) throw InputError("--threads must be 0 (every core) or more.");
+  if (f.options.threads < 0 || f.options.threads > proto::kMaxThreads) {
+    throw InputError("--threads must be from 0 (every core) to " +
+                     std::to_string(proto::kMaxThreads) + ".");
+  }
   if (f.options.heartbeat_ms <= 0) throw InputError("--heartbeat-ms must be positive.");
+  if (f.curve_secret.empty() != f.coordinator_key.empty()) {
+    throw InputError("give both --curve-secret and --coordinator-key, or neither.");
+  }
+  if (!f.curve_secret.empty()) {
+    if (!proto::curve_available()) {
+      throw InputError("this libzmq was built without CURVE, so --curve-secret cannot be used.");
+    }
+    f.options.curve = proto::read_curve_secret(f.curve_secret);
+    f.options.coordinator_key = proto::read_curve_public(f.coordinator_key);
+  }
   install_stop_signals();
   zmq::context_t context(1);
   const int code = worker::run(f.options, context, stop_requests(), std::cerr);
@@ -56,6 +70,12 @@ Command add_worker_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--name", f->options.name, "Name in the coordinator's log (default host/pid)")
       ->type_name("NAME");
+  sub->add_option("--curve-secret", f->curve_secret,
+                  "This worker's CURVE secret key file (swarmgrid keygen)")
+      ->type_name("FILE");
+  sub->add_option("--coordinator-key", f->coordinator_key,
+                  "The coordinator's CURVE public key file (its NAME.key)")
+      ->type_name("FILE");
   // Test knobs, hidden from --help: they make fault tests fast and observable (the Options
   // structs in coordinator/coordinator.h and worker/worker.h say what each does).
   sub->add_option("--heartbeat-ms", f->options.heartbeat_ms, "Heartbeat before WELCOME")->group("");

@@ -189,11 +189,11 @@ AxisField parse_axis_field(const json& a, const std::string& where, const sim::S
     }
   }
   // Every value must make a valid scenario on its own (range checks name the field).
+  // (A set, not a pairwise scan: an axis may have a million values.)
+  std::set<Value> seen;
   for (size_t i = 0; i < axis.values.size(); ++i) {
-    for (size_t j = 0; j < i && !in_zip; ++j) {
-      if (axis.values[j] == axis.values[i]) {
-        fail("spec key " + where + " lists value " + axis.values[i].str() + " twice.");
-      }
+    if (!in_zip && !seen.insert(axis.values[i]).second) {
+      fail("spec key " + where + " lists value " + axis.values[i].str() + " twice.");
     }
     json overrides = json::object();
     set_path(overrides, axis.field, value_json(axis.values[i], axis.kind));
@@ -390,12 +390,10 @@ Spec parse_spec(const nlohmann::json& j, std::string_view origin) {
                    "; zipped axes advance together and need the same number of values.");
             }
           }
-          const auto ts = tuples(axis);
-          for (size_t x = 0; x < ts.size(); ++x) {
-            for (size_t y = 0; y < x; ++y) {
-              if (ts[x] == ts[y]) {
-                fail("spec key " + where + ".zip lists " + tuple_str(ts[x]) + " twice.");
-              }
+          std::set<std::vector<Value>> seen;
+          for (const auto& t : tuples(axis)) {
+            if (!seen.insert(t).second) {
+              fail("spec key " + where + ".zip lists " + tuple_str(t) + " twice.");
             }
           }
         } else {
@@ -489,12 +487,40 @@ nlohmann::json spec_to_json(const Spec& spec) {
   if (!spec.description.empty()) j["description"] = spec.description;
   j["scenario"] = scenario_to_json(spec.base);
   json axes = json::array();
-  auto field_json = [](const AxisField& f) {
+  // Columns are written only when some axis has one other than its default name, and then for
+  // every field (a default depends on the names of the others): parse_spec must give them back,
+  // or a stored search with custom columns could never be resumed.
+  bool custom_columns = false;
+  {
+    std::vector<Axis> implicit = spec.axes;
+    for (Axis& a : implicit) {
+      for (AxisField& f : a.fields) f.column.clear();
+    }
+    try {
+      assign_columns(implicit);
+      for (size_t i = 0; i < implicit.size(); ++i) {
+        for (size_t k = 0; k < implicit[i].fields.size(); ++k) {
+          custom_columns |= implicit[i].fields[k].column != spec.axes[i].fields[k].column;
+        }
+      }
+    } catch (const std::invalid_argument&) {
+      custom_columns = true;
+    }
+  }
+  auto field_json = [custom_columns](const AxisField& f) {
     json a = json::object();
     a["field"] = f.field;
     json values = json::array();
-    for (const Value& v : f.values) values.push_back(v.to_json(f.kind));
+    for (const Value& v : f.values) {
+      // A decimal with more digits than its double keeps them as a string ("0.1" form), or the
+      // canonical spec would not parse back to the same values (and a stored search with
+      // them could not be resumed).
+      const bool exact = v.is_bool || f.kind != FieldKind::real ||
+                         Decimal::from_double(v.number.to_double()) == v.number;
+      values.push_back(exact ? v.to_json(f.kind) : json(v.number.str()));
+    }
     a["values"] = std::move(values);
+    if (custom_columns) a["column"] = f.column;
     return a;
   };
   for (const Axis& axis : spec.axes) {
@@ -659,16 +685,18 @@ std::string spec_change_error(const Spec& stored, const Spec& given) {
                " in the given spec.";
       }
     }
-    const auto ts = tuples(stored.axes[i]), tg = tuples(given.axes[i]);
+    const auto ts = tuples(stored.axes[i]), tg_list = tuples(given.axes[i]);
+    const std::set<std::vector<Value>> tg(tg_list.begin(), tg_list.end());
     for (const auto& t : ts) {
-      if (std::find(tg.begin(), tg.end(), t) == tg.end()) {
+      if (!tg.count(t)) {
         return "axis " + fs + " drops value " + tuple_str(t) +
                " of the stored search (a spec may only add values or seeds).";
       }
     }
   }
+  const std::set<uint64_t> given_seeds(given.seeds.begin(), given.seeds.end());
   for (uint64_t s : stored.seeds) {
-    if (std::find(given.seeds.begin(), given.seeds.end(), s) == given.seeds.end()) {
+    if (!given_seeds.count(s)) {
       return "the given spec drops seed " + std::to_string(s) +
              " of the stored search (a spec may only add values or seeds).";
     }

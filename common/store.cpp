@@ -33,6 +33,26 @@ using nlohmann::json;
                            (db ? sqlite3_errmsg(db) : "out of memory") + ".");
 }
 
+// Inside a catch block of the open functions: an SQLite failure caused by a damaged file
+// (corrupt pages, a truncated or foreign format) becomes a sentence for the user instead of an
+// internal error; anything else is rethrown as it is.
+[[noreturn]] void rethrow_if_damaged(sqlite3* db, const std::string& path) {
+  try {
+    throw;
+  } catch (const std::runtime_error& e) {
+    // By the message too: a rolled-back transaction has reset the connection's error code.
+    const std::string what = e.what();
+    for (int code : {SQLITE_CORRUPT, SQLITE_NOTADB}) {
+      const bool now = db != nullptr && (sqlite3_errcode(db) & 0xff) == code;
+      if (now || what.find(sqlite3_errstr(code)) != std::string::npos) {
+        refuse(path + " is damaged (SQLite: " + sqlite3_errstr(code) +
+               "); restore it from a copy or use another --db file.");
+      }
+    }
+    throw;
+  }
+}
+
 void exec(sqlite3* db, const std::string& sql) {
   char* message = nullptr;
   if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
@@ -653,16 +673,23 @@ Store Store::open_for_spec(const std::string& path, const Spec& spec, const Prov
     StoreAccess::load_jobs(s);
     s.stmts_ = std::make_unique<Statements>(s.db_);
   } catch (...) {
+    sqlite3* const db = s.db_;
     s.run_id_ = 0;  // nothing to close
-    s.close_noexcept();
     if (created_file) {
+      s.close_noexcept();
       std::error_code ec;
       std::filesystem::remove(path, ec);
       std::filesystem::remove(path + "-wal", ec);
       std::filesystem::remove(path + "-shm", ec);
       std::filesystem::remove(path + "-journal", ec);
+      throw;
     }
-    throw;
+    try {
+      rethrow_if_damaged(db, path);
+    } catch (...) {
+      s.close_noexcept();
+      throw;
+    }
   }
   info.run_id = s.run_id_;
   if (report) *report = info;
@@ -678,8 +705,12 @@ Store Store::open_existing(const std::string& path, bool writable, const StoreOp
     StoreAccess::load_jobs(s);
     if (writable) s.stmts_ = std::make_unique<Statements>(s.db_);
   } catch (...) {
-    s.close_noexcept();
-    throw;
+    try {
+      rethrow_if_damaged(s.db_, path);
+    } catch (...) {
+      s.close_noexcept();
+      throw;
+    }
   }
   return s;
 }

@@ -8,6 +8,7 @@
 #include <map>
 #include <ostream>
 #include <random>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -27,6 +28,17 @@ using std::chrono::milliseconds;
 constexpr int kMaxMessagesPerPass = 4096;
 // Workers' last-seen times go to the store this often (for `swarmgrid status`).
 constexpr std::chrono::seconds kWorkersSeenEvery{5};
+
+// Lines about misbehaving peers (malformed messages, late results, refusals): the first of each
+// kind at once, then at most one per interval with how many were not logged, so that a hostile
+// or broken peer cannot flood the log.
+constexpr std::chrono::seconds kPeerLogEvery{5};
+
+struct RateLimited {
+  Clock::time_point window_end{};
+  int in_window = 0;
+  int64_t suppressed = 0;
+};
 
 struct Slot {
   JobState state = JobState::pending;
@@ -127,7 +139,29 @@ class Scheduler {
   std::mt19937_64 rng_;
   uint64_t next_token_ = 0;
   Summary summary_;
-  std::vector<std::string> unreachable_;  // workers found gone while sending
+  std::vector<std::string> unreachable_;          // workers found gone while sending
+  std::set<std::string> refused_;                 // identities already refused
+  std::map<std::string, RateLimited> peer_logs_;  // by kind of line
+  // Logs `line` unless `burst` lines of this kind were logged in the last kPeerLogEvery.
+  void say_limited(const std::string& kind, const std::string& line, int burst = 1) {
+    RateLimited& r = peer_logs_[kind];
+    const auto now = Clock::now();
+    if (now >= r.window_end) {
+      r.window_end = now + kPeerLogEvery;
+      r.in_window = 0;
+    }
+    if (r.in_window >= burst) {
+      ++r.suppressed;
+      return;
+    }
+    ++r.in_window;
+    if (r.suppressed > 0) {
+      say(line + " (and " + std::to_string(r.suppressed) + " more like it not logged)");
+      r.suppressed = 0;
+    } else {
+      say(line);
+    }
+  }
 };
 
 bool Scheduler::live(const Worker& worker, const proto::Lease& lease) const {
@@ -142,7 +176,7 @@ void Scheduler::drop_late(const std::string& from, const proto::Lease& lease, co
   std::ostringstream line;
   line << "coordinator: dropped a late or duplicate " << what << " for job " << lease.job
        << " from " << from << " (" << summary_.late_dropped << " dropped so far)";
-  say(line.str());
+  say_limited("late", line.str());
 }
 
 void Scheduler::release_lease(Worker& worker, int64_t job) {
@@ -179,15 +213,24 @@ void Scheduler::lose_worker(const std::string& identity, const std::string& why)
     release_lease(w, job);
     attempt_failed(job, "worker " + w.name + " " + why + " while running it");
   }
+  const bool idle = leases.empty();
   workers_.erase(it);
   ++summary_.workers_lost;
-  say(line.str());
+  // Idle workers lost by the hundred (a flood of fake registrations) are summarised.
+  if (idle) {
+    say_limited("lost-idle", line.str(), 20);
+  } else {
+    say(line.str());
+  }
 }
 
 void Scheduler::refuse(const std::string& identity, const std::string& reason,
                        const std::string& who) {
-  ++summary_.workers_refused;
-  say("coordinator: refused worker " + who + ": " + reason);
+  // Every message of a refused peer gets the answer; the log says it once per connection.
+  if (refused_.insert(identity).second) {
+    ++summary_.workers_refused;
+    say_limited("refused: " + reason, "coordinator: refused worker " + who + ": " + reason);
+  }
   proto::send(socket_, proto::Refuse{reason}, identity);
 }
 
@@ -201,7 +244,8 @@ void Scheduler::on_ready(const std::string& identity, const proto::Ready& ready)
            who);
     return;
   }
-  if (workers_.count(identity)) {
+  const bool again = workers_.count(identity) > 0;
+  if (again) {
     // Registering again on the same connection: what it held is no longer being run for us.
     Worker& old = workers_[identity];
     for (int64_t job : std::vector<int64_t>(old.leases)) {
@@ -223,8 +267,14 @@ void Scheduler::on_ready(const std::string& identity, const proto::Ready& ready)
   writer_->worker(
       WorkerSeen{w.name, w.host, w.threads, ready.sim_version, proto::kProtocolVersion, 0});
   proto::send(socket_, proto::Welcome{spec_.name, options_.heartbeat_ms}, identity);
-  say("coordinator: worker " + who + " joined with " + std::to_string(w.threads) +
-      (w.threads == 1 ? " thread; " : " threads; ") + std::to_string(workers_.size()) + " live");
+  // A flood of registrations (many connections, or READY repeated on one) is not a flood of lines.
+  if (!again) {
+    say_limited("joined",
+                "coordinator: worker " + who + " joined with " + std::to_string(w.threads) +
+                    (w.threads == 1 ? " thread; " : " threads; ") +
+                    std::to_string(workers_.size()) + " live",
+                20);
+  }
 }
 
 void Scheduler::on_result(Worker& worker, const proto::Result& r) {
@@ -306,7 +356,9 @@ void Scheduler::handle(const proto::Envelope& envelope) {
                  "; run a worker built from the same release as the coordinator",
              "of protocol " + std::to_string(e.peer_protocol()));
     } else {
-      say(std::string("coordinator: ignored a malformed message: ") + e.what());
+      ++summary_.malformed;
+      say_limited("malformed",
+                  std::string("coordinator: ignored a malformed message: ") + e.what());
     }
     return;
   }
@@ -493,11 +545,32 @@ Summary Scheduler::run(const std::atomic<int>& stop_requests) {
 
 }  // namespace
 
-zmq::socket_t listen(zmq::context_t& context, const std::string& endpoint) {
+std::string plaintext_bind_refusal(const std::string& endpoint, bool curve, bool insecure) {
+  if (curve || insecure || proto::local_endpoint(endpoint)) return {};
+  return "refusing to listen on " + endpoint +
+         " without encryption, since anyone who can reach it could join the search: create "
+         "keys with `swarmgrid keygen --out DIR` and pass --curve-secret FILE.key_secret and "
+         "--allow DIR (workers pass --curve-secret and --coordinator-key), or pass --insecure "
+         "to accept the risk.";
+}
+
+zmq::socket_t listen(zmq::context_t& context, const std::string& endpoint,
+                     const proto::CurvePair* curve) {
   zmq::socket_t socket(context, zmq::socket_type::router);
+  if (curve) {
+    socket.set(zmq::sockopt::curve_server, 1);
+    // z85 with its terminator (41 bytes), which libzmq decodes itself.
+    if (zmq_setsockopt(socket.handle(), ZMQ_CURVE_SECRETKEY, curve->secret_key.c_str(),
+                       curve->secret_key.size() + 1) != 0) {
+      throw std::invalid_argument("the coordinator's CURVE secret key was refused by libzmq.");
+    }
+    socket.set(zmq::sockopt::zap_domain, "swarmgrid");
+  }
   // A job sent to a worker that is gone fails at once instead of vanishing.
   socket.set(zmq::sockopt::router_mandatory, 1);
   socket.set(zmq::sockopt::linger, 0);
+  // libzmq drops a peer that sends a message larger than any the protocol allows.
+  socket.set(zmq::sockopt::maxmsgsize, static_cast<int64_t>(2 * proto::kMaxBodyBytes));
   try {
     socket.bind(endpoint);
   } catch (const zmq::error_t& e) {

@@ -14,6 +14,7 @@
 #include <zmq.hpp>
 
 #include "common/store.h"
+#include "proto/curve.h"
 #include "proto/messages.h"
 
 namespace swarmgrid::coordinator {
@@ -46,6 +47,7 @@ struct Summary {
   int64_t results = 0;       // results accepted in this run
   int64_t late_dropped = 0;  // results for a lease that was no longer live (or unknown)
   int64_t invalid = 0;       // results refused by validation (counted as attempts)
+  int64_t malformed = 0;     // messages that did not decode (dropped)
   int64_t workers_seen = 0, workers_refused = 0, workers_lost = 0;
   double seconds = 0;
   int exit_code = kExitDone;
@@ -54,7 +56,14 @@ struct Summary {
 // The coordinator's ROUTER (ZMQ_ROUTER_MANDATORY on), bound to `endpoint`. Throws
 // std::invalid_argument with a sentence when it cannot bind. Done before the store is opened, so
 // that a bad endpoint never touches the database.
-zmq::socket_t listen(zmq::context_t& context, const std::string& endpoint);
+// With `curve`, the socket is a CURVE server with that secret key, and libzmq asks the context's
+// ZAP handler (coordinator/zap.h, started before this call) about every client.
+zmq::socket_t listen(zmq::context_t& context, const std::string& endpoint,
+                     const proto::CurvePair* curve = nullptr);
+
+// The sentence refusing to serve `endpoint` unencrypted, or empty when that is fine: only
+// loopback and ipc/inproc endpoints may go without CURVE, unless `insecure` accepts the risk.
+std::string plaintext_bind_refusal(const std::string& endpoint, bool curve, bool insecure);
 
 // Runs the search held by `store` on a socket from listen() until every job is done or failed,
 // or `stop_requests` becomes non-zero (stop handing out jobs, flush, return kExitInterrupted).

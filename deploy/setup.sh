@@ -8,7 +8,8 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   libzmq3-dev cppzmq-dev libsqlite3-dev sqlite3 libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang-format
+  clang-format clang libclang-rt-14-dev
+  dpkg-dev systemd python3 python3-yaml iproute2
 )
 
 missing=()

@@ -10,6 +10,7 @@
 #include <ostream>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "common/scenario_json.h"
@@ -115,6 +116,18 @@ class Session {
 void Session::connect() {
   socket_ = std::make_unique<zmq::socket_t>(context_, zmq::socket_type::dealer);
   socket_->set(zmq::sockopt::linger, 0);
+  socket_->set(zmq::sockopt::maxmsgsize, static_cast<int64_t>(2 * proto::kMaxBodyBytes));
+  if (!options_.coordinator_key.empty()) {
+    // z85 keys with their terminators (41 bytes), which libzmq decodes itself.
+    const auto key = [this](int option, const std::string& z85) {
+      if (zmq_setsockopt(socket_->handle(), option, z85.c_str(), z85.size() + 1) != 0) {
+        throw std::invalid_argument("libzmq refused a CURVE key of this worker.");
+      }
+    };
+    key(ZMQ_CURVE_SERVERKEY, options_.coordinator_key);
+    key(ZMQ_CURVE_PUBLICKEY, options_.curve.public_key);
+    key(ZMQ_CURVE_SECRETKEY, options_.curve.secret_key);
+  }
   socket_->connect(options_.endpoint);
   proto::Ready ready;
   ready.sim_version = options_.sim_version >= 0 ? options_.sim_version : sim::kSimVersion;

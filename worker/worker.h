@@ -16,6 +16,7 @@
 #include <string>
 #include <zmq.hpp>
 
+#include "proto/curve.h"
 #include "proto/messages.h"
 
 namespace swarmgrid::worker {
@@ -35,6 +36,9 @@ struct Options {
   int threads = 0;       // simulation threads; 0: every core
   std::chrono::milliseconds patience = std::chrono::minutes(10);
   std::string name;  // for logs; default "host/pid"
+  // CURVE (both or neither): this worker's key pair and the coordinator's public key (z85).
+  proto::CurvePair curve;
+  std::string coordinator_key;
 
   // Test knobs (hidden flags of `swarmgrid worker`, see cli/worker_command.cpp).
   int64_t heartbeat_ms = proto::kHeartbeatIntervalMs;  // until WELCOME gives the coordinator's

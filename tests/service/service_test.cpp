@@ -246,7 +246,10 @@ TEST(Service, KilledWorkersJobsAreRedoneElsewhere) {
   expect_exactly_once(db);
 
   const std::string log = coordinator.log();
-  EXPECT_NE(log.find("worker victim disconnected"), std::string::npos) << log;
+  // Found gone when a heartbeat could not be delivered, or else silent for 5 intervals.
+  EXPECT_TRUE(log.find("worker victim disconnected") != std::string::npos ||
+              log.find("worker victim went silent") != std::string::npos)
+      << log;
   // The victim held two leases when it died: they ran again, each counted as an attempt.
   Db d(db);
   EXPECT_GE(d.scalar("SELECT count(*) FROM jobs WHERE attempts = 1"), 1);

@@ -1,0 +1,44 @@
+# Deployment (issue 6): the .deb, the systemd units, the Slurm scripts and the Kubernetes
+# manifests. All labelled `deploy`:  ctest --test-dir BUILD -L deploy
+find_program(SWARMGRID_BASH bash REQUIRED)
+find_program(SWARMGRID_PYTHON3 python3)
+
+# cmake --install into a prefix, cpack -G DEB, dpkg -x into a scratch root, --version from it.
+add_test(NAME deploy_package
+         COMMAND ${SWARMGRID_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(deploy_package PROPERTIES LABELS deploy TIMEOUT 180 RUN_SERIAL ON)
+
+# systemd-analyze verify + security --offline on both units.
+add_test(NAME deploy_systemd
+         COMMAND ${SWARMGRID_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/systemd_test.sh ${CMAKE_SOURCE_DIR}
+                 $<TARGET_FILE:swarmgrid>)
+set_tests_properties(deploy_systemd PROPERTIES LABELS deploy TIMEOUT 60)
+
+# bash -n and the flags of the Slurm scripts against the CLI.
+add_test(NAME deploy_slurm
+         COMMAND ${SWARMGRID_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh ${CMAKE_SOURCE_DIR}
+                 $<TARGET_FILE:swarmgrid>)
+set_tests_properties(deploy_slurm PROPERTIES LABELS deploy TIMEOUT 60)
+# swarmgrid.sbatch for real (fake srun/scontrol, CURVE keys). Reported as skipped (77), never
+# as passed, while this build has no `swarmgrid keygen` (issue 5).
+add_test(NAME deploy_slurm_curve
+         COMMAND ${SWARMGRID_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh ${CMAKE_SOURCE_DIR}
+                 $<TARGET_FILE:swarmgrid> curve)
+set_tests_properties(deploy_slurm_curve PROPERTIES LABELS deploy TIMEOUT 150 SKIP_RETURN_CODE 77)
+
+# Kubernetes manifests: names, labels, selectors, ports, mounts, secrets and CLI flags agree.
+if(SWARMGRID_PYTHON3)
+  add_test(NAME deploy_kubernetes
+           COMMAND ${SWARMGRID_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/kubernetes_test.py
+                   ${CMAKE_SOURCE_DIR}/deploy/kubernetes $<TARGET_FILE:swarmgrid>)
+  set_tests_properties(deploy_kubernetes PROPERTIES LABELS deploy TIMEOUT 60)
+else()
+  message(WARNING "python3 not found: the Kubernetes manifest test (deploy_kubernetes) is not registered")
+endif()
+
+# Multi-host: coordinator and two workers in three network namespaces (veth pairs), one
+# worker's link cut mid-search and restored; exactly one result per job. Needs root and
+# `ip netns`; fails loudly (never passes) where namespaces cannot be created.
+add_test(NAME netns_multihost
+         COMMAND ${SWARMGRID_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/netns_test.sh $<TARGET_FILE:swarmgrid>)
+set_tests_properties(netns_multihost PROPERTIES LABELS deploy TIMEOUT 240 RUN_SERIAL ON)

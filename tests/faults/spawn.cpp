@@ -1,0 +1,61 @@
+#include "spawn.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "../service/process.h"
+
+namespace swarmgrid::test {
+
+Outcome run_limited(const std::vector<std::string>& args, const std::filesystem::path& log,
+                    const Limits& limits) {
+  std::filesystem::remove(log);
+  std::vector<std::string> argv_storage = {SWARMGRID_EXE};
+  argv_storage.insert(argv_storage.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_storage) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0666);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+      ::close(fd);
+    }
+    const int null_in = ::open("/dev/null", O_RDONLY);
+    if (null_in >= 0) ::dup2(null_in, 0);
+    if (!limits.cwd.empty() && ::chdir(limits.cwd.c_str()) != 0) ::_exit(125);
+    if (limits.file_size >= 0) {
+      ::signal(SIGXFSZ, SIG_IGN);  // an ignored disposition survives exec: writes get EFBIG
+      const rlimit rl{static_cast<rlim_t>(limits.file_size), static_cast<rlim_t>(limits.file_size)};
+      ::setrlimit(RLIMIT_FSIZE, &rl);
+    }
+    if (limits.as_nobody && ::geteuid() == 0) {
+      if (::setgid(65534) != 0 || ::setuid(65534) != 0) ::_exit(126);
+    }
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  Outcome out;
+  int status = 0;
+  const int polls = limits.timeout_s * 100;
+  for (int i = 0; i < polls; ++i) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      out.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      break;
+    }
+    ::usleep(10000);
+  }
+  if (out.code == -1) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+  }
+  out.output = read_file(log);
+  return out;
+}
+
+}  // namespace swarmgrid::test
