@@ -77,16 +77,6 @@ class Canvas {
   cairo_t* cr_ = nullptr;
 };
 
-// Text anchored at (x, y): ax, ay in [0, 1] pick the point of the text's box that sits there.
-void text_at(cairo_t* cr, const std::string& s, double x, double y, double ax, double ay,
-             double size) {
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  cairo_move_to(cr, x - e.width * ax - e.x_bearing, y - e.height * ay - e.y_bearing);
-  cairo_show_text(cr, s.c_str());
-}
-
 std::string seconds_text(double t) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", t);
@@ -154,22 +144,6 @@ void draw_panel(cairo_t* cr, const ArenaFrame& f, double ox, double oy, int pane
   cairo_restore(cr);
 }
 
-std::vector<double> nice_ticks(double lo, double hi, int target) {
-  std::vector<double> out;
-  if (!(hi > lo)) return {lo};
-  const double raw = (hi - lo) / target;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = mag;
-  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
-    step = m * mag;
-    if (step >= raw) break;
-  }
-  for (double v = std::ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) {
-    out.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
-  }
-  return out;
-}
-
 // Fractional cell index of value v along sorted `values` (cell i spans [i, i + 1]; its centre
 // is i + 0.5), linear between cell centres; nullopt outside [first, last].
 std::optional<double> cell_position(const std::vector<Value>& values, double v) {
@@ -185,6 +159,33 @@ std::optional<double> cell_position(const std::vector<Value>& values, double v) 
 }
 
 }  // namespace
+
+// Text anchored at (x, y): ax, ay in [0, 1] pick the point of the text's box that sits there.
+void text_at(cairo_t* cr, const std::string& s, double x, double y, double ax, double ay,
+             double size) {
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, s.c_str(), &e);
+  cairo_move_to(cr, x - e.width * ax - e.x_bearing, y - e.height * ay - e.y_bearing);
+  cairo_show_text(cr, s.c_str());
+}
+
+// Round tick values (steps of 1, 2, 2.5 or 5 × 10^k) covering [lo, hi], about `target` of them.
+std::vector<double> nice_ticks(double lo, double hi, int target) {
+  std::vector<double> out;
+  if (!(hi > lo)) return {lo};
+  const double raw = (hi - lo) / target;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = mag;
+  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
+    step = m * mag;
+    if (step >= raw) break;
+  }
+  for (double v = std::ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) {
+    out.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
+  }
+  return out;
+}
 
 // Viridis sampled at 10 points (matplotlib's published colour map), interpolated linearly.
 Rgb viridis(double t) {

@@ -12,6 +12,9 @@
 #include "common/query.h"
 #include "sim/world.h"
 
+// As cairo.h declares it; cairo stays a private dependency of swarmgrid_common.
+typedef struct _cairo cairo_t;
+
 namespace swarmgrid {
 
 // What a snapshot draws, copied out of a World so that frames can be kept and drawn later.
@@ -35,6 +38,11 @@ struct Rgb {
   double r = 0, g = 0, b = 0;
 };
 Rgb group_colour(int g);
+// Text anchored at (x, y): ax, ay in [0, 1] pick the point of the text's box that sits there.
+void text_at(cairo_t* cr, const std::string& s, double x, double y, double ax, double ay,
+             double size);
+// Round tick values (steps of 1, 2, 2.5 or 5 × 10^k) covering [lo, hi], about `target` of them.
+std::vector<double> nice_ticks(double lo, double hi, int target);
 // The viridis colour map at t in [0, 1] (the heatmaps' colours, on paper and on a terminal).
 Rgb viridis(double t);
 

@@ -104,31 +104,6 @@ ValidationRow::Stat stat_of(const std::vector<double>& v) {
 // Line plots of mean ± std over time, one panel per (groups, bollards), one line per robots
 // per group.
 
-void text_at(cairo_t* cr, const std::string& s, double x, double y, double ax, double ay,
-             double size) {
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  cairo_move_to(cr, x - e.width * ax - e.x_bearing, y - e.height * ay - e.y_bearing);
-  cairo_show_text(cr, s.c_str());
-}
-
-std::vector<double> ticks(double lo, double hi, int target) {
-  std::vector<double> out;
-  if (!(hi > lo)) return {lo};
-  const double raw = (hi - lo) / target;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = mag;
-  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
-    step = m * mag;
-    if (step >= raw) break;
-  }
-  for (double v = std::ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) {
-    out.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
-  }
-  return out;
-}
-
 std::string tick_text(double v) {
   char buf[32];
   if (std::abs(v) >= 1e5) {
@@ -191,13 +166,13 @@ void write_metric_figure(const std::vector<ValidationRow>& rows, bool pc, const 
       cairo_set_line_width(cr, 1);
       cairo_rectangle(cr, l, t, r - l, b - t);
       cairo_stroke(cr);
-      for (double v : ticks(0, t_max, 6)) {
+      for (double v : nice_ticks(0, t_max, 6)) {
         cairo_move_to(cr, X(v), b);
         cairo_line_to(cr, X(v), b + 5);
         cairo_stroke(cr);
         text_at(cr, tick_text(v), X(v), b + 8, 0.5, 0.0, 11);
       }
-      for (double v : ticks(0, y_max, 5)) {
+      for (double v : nice_ticks(0, y_max, 5)) {
         cairo_move_to(cr, l, Y(v));
         cairo_line_to(cr, l - 5, Y(v));
         cairo_stroke(cr);
