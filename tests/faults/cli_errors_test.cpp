@@ -49,11 +49,12 @@ std::vector<Case> cases() {
       {{},
        2,
        "swarmgrid: a command is required: simulate, presets, spec, status, query, heatmap, "
-       "retry, run, coordinator, worker, render, report (see 'swarmgrid --help')."},
+       "retry, run, coordinator, worker, keygen, render, report (see 'swarmgrid --help')."},
       {{"bogus"},
        2,
        "swarmgrid: unknown command \"bogus\"; the commands are simulate, presets, spec, status, "
-       "query, heatmap, retry, run, coordinator, worker, render, report (see 'swarmgrid --help')."},
+       "query, heatmap, retry, run, coordinator, worker, keygen, render, report (see "
+       "'swarmgrid --help')."},
       {{"--bogus"}, 2, "swarmgrid: unknown argument --bogus (see 'swarmgrid --help')."},
       {{"presets", "extra"},
        2,
@@ -207,9 +208,17 @@ std::vector<Case> cases() {
        "swarmgrid: notes.txt is not a swarmgrid database (it is not an SQLite file)."},
 
       // coordinator.
+      {{"coordinator", "--preset", "test-tiny", "--db", "x.db", "--bind",
+        "tcp://127.0.0.1:notaport"},
+       2,
+       "swarmgrid: cannot listen on tcp://127.0.0.1:notaport: Invalid argument."},
+      // Not a transport at all: refused as a non-local endpoint before any bind.
       {{"coordinator", "--preset", "test-tiny", "--db", "x.db", "--bind", "nonsense://here"},
        2,
-       "swarmgrid: cannot listen on nonsense://here: Protocol not supported."},
+       "swarmgrid: refusing to listen on nonsense://here without encryption, since anyone who can "
+       "reach it could join the search: create keys with `swarmgrid keygen --out DIR` and pass "
+       "--curve-secret FILE.key_secret and --allow DIR (workers pass --curve-secret and "
+       "--coordinator-key), or pass --insecure to accept the risk."},
       {{"coordinator", "--preset", "test-tiny", "--db", "x.db", "--bind", "ipc://$DIR/c.sock",
         "--progress", "loud"},
        2,
