@@ -50,23 +50,7 @@ std::vector<int64_t> parse_times(const std::string& text) {
   const std::string usage =
       "--at needs comma-separated times in seconds, e.g. --at 0,300,600, not \"" + text + "\".";
   std::vector<int64_t> steps;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    const std::string token =
-        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(token, &used);
-    } catch (const std::exception&) {
-      throw InputError(usage);
-    }
-    if (used != token.size()) throw InputError(usage);
-    steps.push_back(step_of(v, "--at"));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
+  for (double v : parse_number_list(text, usage)) steps.push_back(step_of(v, "--at"));
   std::sort(steps.begin(), steps.end());
   steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
   return steps;

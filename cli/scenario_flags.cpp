@@ -48,6 +48,17 @@ sim::Controller parse_controller(const std::string& text) {
   const std::string usage =
       "--controller needs six comma-separated numbers vl0,vr0,vl1,vr1,vl2,vr2, not \"" + text +
       "\".";
+  const std::vector<double> values = parse_number_list(text, usage);
+  for (double v : values) {
+    if (!std::isfinite(v)) throw InputError(usage);
+  }
+  if (values.size() != 6) throw InputError(usage);
+  return sim::Controller{values[0], values[1], values[2], values[3], values[4], values[5]};
+}
+
+}  // namespace
+
+std::vector<double> parse_number_list(const std::string& text, const std::string& usage) {
   std::vector<double> values;
   std::size_t start = 0;
   while (true) {
@@ -59,18 +70,15 @@ sim::Controller parse_controller(const std::string& text) {
     try {
       v = std::stod(token, &used);
     } catch (const std::exception&) {
-      throw std::invalid_argument(usage);
+      throw InputError(usage);
     }
-    if (used != token.size() || !std::isfinite(v)) throw std::invalid_argument(usage);
+    if (used != token.size()) throw InputError(usage);
     values.push_back(v);
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
-  if (values.size() != 6) throw std::invalid_argument(usage);
-  return sim::Controller{values[0], values[1], values[2], values[3], values[4], values[5]};
+  return values;
 }
-
-}  // namespace
 
 // CLI11 would wrap "-1" around to 2^64 - 1; a seed is a plain decimal number.
 uint64_t parse_seed(const std::string& text) {

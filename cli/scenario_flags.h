@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "sim/scenario.h"
 
@@ -38,6 +39,8 @@ struct ScenarioFlags {
 void add_scenario_flags(CLI::App* sub, ScenarioFlags& flags);
 // The scenario the flags describe; throws InputError / std::invalid_argument with one sentence.
 sim::Scenario build_scenario(const ScenarioFlags& flags);
+// Comma-separated numbers ("1,-0.5,2"); throws InputError(usage) for any token that is not one.
+std::vector<double> parse_number_list(const std::string& text, const std::string& usage);
 // --seed as a plain decimal (CLI11 would wrap "-1" around to 2^64 - 1).
 uint64_t parse_seed(const std::string& text);
 
