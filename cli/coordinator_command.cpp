@@ -11,6 +11,7 @@
 #include "cli/service_support.h"
 #include "coordinator/coordinator.h"
 #include "coordinator/zap.h"
+#include "proto/endpoint.h"
 
 namespace swarmgrid::cli {
 namespace {
@@ -38,6 +39,8 @@ int run_coordinator(CoordinatorFlags& f) {
     throw InputError("give both --curve-secret and --allow, or neither.");
   }
   const bool curve = !f.curve_secret.empty();
+  const std::string malformed = proto::endpoint_problem(f.options.bind, proto::EndpointUse::bind);
+  if (!malformed.empty()) throw InputError(malformed);
   const std::string refusal =
       coordinator::plaintext_bind_refusal(f.options.bind, curve, f.insecure);
   if (!refusal.empty()) throw InputError(refusal);

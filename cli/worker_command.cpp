@@ -7,6 +7,7 @@
 
 #include "cli/commands.h"
 #include "cli/service_support.h"
+#include "proto/endpoint.h"
 #include "worker/worker.h"
 
 namespace swarmgrid::cli {
@@ -25,6 +26,9 @@ int run_worker(WorkerFlags& f) {
                      std::to_string(proto::kMaxThreads) + ".");
   }
   if (f.options.heartbeat_ms <= 0) throw InputError("--heartbeat-ms must be positive.");
+  const std::string malformed =
+      proto::endpoint_problem(f.options.endpoint, proto::EndpointUse::connect);
+  if (!malformed.empty()) throw InputError(malformed);
   if (f.curve_secret.empty() != f.coordinator_key.empty()) {
     throw InputError("give both --curve-secret and --coordinator-key, or neither.");
   }

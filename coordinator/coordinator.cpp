@@ -15,6 +15,7 @@
 
 #include "coordinator/progress.h"
 #include "coordinator/writer.h"
+#include "proto/endpoint.h"
 #include "proto/wire.h"
 #include "sim/version.h"
 

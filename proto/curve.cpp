@@ -134,22 +134,4 @@ std::set<std::string> read_allow_list(const std::string& path) {
   return keys;
 }
 
-bool local_endpoint(const std::string& endpoint) {
-  if (endpoint.rfind("ipc://", 0) == 0 || endpoint.rfind("inproc://", 0) == 0) return true;
-  if (endpoint.rfind("tcp://", 0) != 0) return false;
-  std::string host = endpoint.substr(6);
-  if (!host.empty() && host[0] == '[') {
-    const auto close = host.find(']');
-    if (close == std::string::npos) return false;
-    host = host.substr(1, close - 1);
-  } else {
-    const auto colon = host.rfind(':');
-    if (colon != std::string::npos) host = host.substr(0, colon);
-  }
-  if (host == "localhost" || host == "::1") return true;
-  if (host.rfind("127.", 0) != 0) return false;
-  // 127.a.b.c with numeric parts only.
-  return host.find_first_not_of("0123456789.") == std::string::npos;
-}
-
 }  // namespace swarmgrid::proto

@@ -1,7 +1,7 @@
 #pragma once
 
 // ZeroMQ CURVE keys for the service (issue 5 "Authentication"): key files written by
-// `swarmgrid keygen`, allow-lists, and which endpoints may be served without encryption.
+// `swarmgrid keygen` and allow-lists (proto/endpoint.h says which endpoints need them).
 //
 // Files: NAME.key holds the public key, NAME.key_secret the secret key (mode 0600), each as one
 // 40-character z85 line. The public key is derived from the secret one, so a secret file is all
@@ -39,9 +39,5 @@ std::set<std::string> read_allow_list(const std::string& path);
 
 // True when `text` is a well-formed z85 CURVE key (40 characters that decode to 32 bytes).
 bool valid_z85_key(const std::string& text);
-
-// True for endpoints only this machine can reach: ipc://, inproc://, and tcp:// on 127.0.0.0/8,
-// ::1 or localhost.
-bool local_endpoint(const std::string& endpoint);
 
 }  // namespace swarmgrid::proto

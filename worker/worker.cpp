@@ -128,7 +128,12 @@ void Session::connect() {
     key(ZMQ_CURVE_PUBLICKEY, options_.curve.public_key);
     key(ZMQ_CURVE_SECRETKEY, options_.curve.secret_key);
   }
-  socket_->connect(options_.endpoint);
+  try {
+    socket_->connect(options_.endpoint);
+  } catch (const zmq::error_t& e) {
+    // A well-formed endpoint libzmq still refuses, e.g. a host name it cannot parse.
+    throw std::invalid_argument("cannot connect to " + options_.endpoint + ": " + e.what() + ".");
+  }
   proto::Ready ready;
   ready.sim_version = options_.sim_version >= 0 ? options_.sim_version : sim::kSimVersion;
   ready.host = host_name();

@@ -211,13 +211,23 @@ std::vector<Case> cases() {
       {{"coordinator", "--preset", "test-tiny", "--db", "x.db", "--bind",
         "tcp://127.0.0.1:notaport"},
        2,
-       "swarmgrid: cannot listen on tcp://127.0.0.1:notaport: Invalid argument."},
-      // Not a transport at all: refused as a non-local endpoint before any bind.
+       "swarmgrid: the endpoint tcp://127.0.0.1:notaport has port notaport, which is not a TCP "
+       "port (1 to 65535, or * for any free port)."},
+      // libzmq itself accepts this port and listens.
+      {{"coordinator", "--preset", "test-tiny", "--db", "x.db", "--bind", "tcp://127.0.0.1:99999"},
+       2,
+       "swarmgrid: the endpoint tcp://127.0.0.1:99999 has port 99999, which is not a TCP port (1 "
+       "to 65535, or * for any free port)."},
+      // Not a transport at all: said so before the encryption rule is applied.
       {{"coordinator", "--preset", "test-tiny", "--db", "x.db", "--bind", "nonsense://here"},
        2,
-       "swarmgrid: refusing to listen on nonsense://here without encryption, since anyone who can "
-       "reach it could join the search: create keys with `swarmgrid keygen --out DIR` and pass "
-       "--curve-secret FILE.key_secret and --allow DIR (workers pass --curve-secret and "
+       "swarmgrid: \"nonsense://here\" is not an endpoint: use tcp://HOST:PORT, ipc://PATH or "
+       "inproc://NAME."},
+      {{"coordinator", "--preset", "test-tiny", "--db", "x.db", "--bind", "tcp://0.0.0.0:5555"},
+       2,
+       "swarmgrid: refusing to listen on tcp://0.0.0.0:5555 without encryption, since anyone who "
+       "can reach it could join the search: create keys with `swarmgrid keygen --out DIR` and "
+       "pass --curve-secret FILE.key_secret and --allow DIR (workers pass --curve-secret and "
        "--coordinator-key), or pass --insecure to accept the risk."},
       {{"coordinator", "--preset", "test-tiny", "--db", "x.db", "--bind", "ipc://$DIR/c.sock",
         "--progress", "loud"},
@@ -232,6 +242,14 @@ std::vector<Case> cases() {
       {{"worker", "--connect", "tcp://127.0.0.1:1", "--threads", "-2"},
        2,
        "swarmgrid: --threads must be from 0 (every core) to 4096."},
+      {{"worker", "--connect", "nonsense"},
+       2,
+       "swarmgrid: \"nonsense\" is not an endpoint: use tcp://HOST:PORT, ipc://PATH or "
+       "inproc://NAME."},
+      {{"worker", "--connect", "tcp://127.0.0.1:0"},
+       2,
+       "swarmgrid: the endpoint tcp://127.0.0.1:0 has port 0, which is not a TCP port (1 to "
+       "65535)."},
       // An unreachable coordinator: retries said on stderr, then exit 3 after the patience.
       {{"worker", "--connect", "tcp://127.0.0.1:1", "--threads", "1", "--heartbeat-ms", "100",
         "--backoff-initial-ms", "100", "--patience", "1s"},
@@ -312,25 +330,6 @@ TEST(CliErrors, EveryErrorIsItsExactSentenceAndExitCode) {
   std::cout << "  " << n << " user-facing errors checked" << std::endl;
   // Nothing a refused command was given became a database.
   EXPECT_FALSE(std::filesystem::exists(dir / "x.db"));
-}
-
-// Errors that do not give their sentence yet (reported to the owners of worker/ and
-// coordinator/): enable once fixed.
-TEST(CliErrors, DISABLED_KnownBugsBadEndpoints) {
-  TempDir dir;
-  Limits limits;
-  limits.cwd = dir.path();
-  limits.timeout_s = 30;
-  // Now: "swarmgrid: internal error: Invalid argument", exit 1.
-  Outcome o = run_limited({"worker", "--connect", "nonsense"}, dir / "out.log", limits);
-  EXPECT_EQ(o.code, 2) << o.output;
-  EXPECT_NE(o.output.find("nonsense"), std::string::npos) << o.output;
-  // Now: accepted; it listens and serves ("listening on tcp://127.0.0.1:99999").
-  o = run_limited(
-      {"coordinator", "--preset", "test-tiny", "--db", "x.db", "--bind", "tcp://127.0.0.1:99999"},
-      dir / "out.log", limits);
-  EXPECT_EQ(o.code, 2) << o.output;
-  EXPECT_NE(o.output.find("99999"), std::string::npos) << o.output;
 }
 
 }  // namespace

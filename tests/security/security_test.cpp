@@ -11,6 +11,7 @@
 
 #include "process.h"
 #include "proto/curve.h"
+#include "proto/endpoint.h"
 
 namespace swarmgrid::test {
 namespace {
@@ -188,6 +189,47 @@ TEST(Curve, LocalEndpointsAreTheOnlyPlaintextOnes) {
         "tcp://127.0.0.1.evil.com:1", "tcp://[::]:1", "nonsense://here"}) {
     EXPECT_FALSE(proto::local_endpoint(bad)) << bad;
   }
+}
+
+TEST(Endpoints, MalformedOnesAreRefusedWithTheirReason) {
+  using proto::EndpointUse;
+  for (const char* ok : {"tcp://127.0.0.1:5555", "tcp://*:5555", "tcp://*:*", "tcp://[::1]:1",
+                         "tcp://eth0:65535", "ipc:///tmp/x.sock", "inproc://run"}) {
+    EXPECT_EQ(proto::endpoint_problem(ok, EndpointUse::bind), "") << ok;
+  }
+  for (const char* ok : {"tcp://127.0.0.1:5555", "tcp://node-7.cluster:5555", "tcp://[fe80::1]:9",
+                         "ipc:///tmp/x.sock"}) {
+    EXPECT_EQ(proto::endpoint_problem(ok, EndpointUse::connect), "") << ok;
+  }
+  const auto bind = [](const char* e) { return proto::endpoint_problem(e, EndpointUse::bind); };
+  const auto connect = [](const char* e) {
+    return proto::endpoint_problem(e, EndpointUse::connect);
+  };
+  EXPECT_EQ(bind("tcp://127.0.0.1:99999"),
+            "the endpoint tcp://127.0.0.1:99999 has port 99999, which is not a TCP port (1 to "
+            "65535, or * for any free port).");
+  EXPECT_EQ(connect("tcp://127.0.0.1:0"),
+            "the endpoint tcp://127.0.0.1:0 has port 0, which is not a TCP port (1 to 65535).");
+  EXPECT_EQ(connect("nonsense"),
+            "\"nonsense\" is not an endpoint: use tcp://HOST:PORT, ipc://PATH or inproc://NAME.");
+  EXPECT_EQ(bind("nonsense://here"),
+            "\"nonsense://here\" is not an endpoint: use tcp://HOST:PORT, ipc://PATH or "
+            "inproc://NAME.");
+  EXPECT_EQ(connect("tcp://127.0.0.1"),
+            "the endpoint tcp://127.0.0.1 needs a host and a port: tcp://HOST:PORT.");
+  EXPECT_EQ(bind("tcp://:5555"), "the endpoint tcp://:5555 needs a host and a port: tcp://HOST:PORT.");
+  EXPECT_EQ(connect("tcp://*:5555"),
+            "a worker cannot connect to tcp://*:5555: * is for binding; name the coordinator's "
+            "host.");
+  EXPECT_EQ(connect("tcp://10.0.0.1:*"),
+            "a worker cannot connect to tcp://10.0.0.1:*: * is for binding; give the "
+            "coordinator's port.");
+  EXPECT_EQ(bind("tcp://[::1:5555"), "the endpoint tcp://[::1:5555 has an unclosed [ in its IPv6 address.");
+  EXPECT_EQ(bind("tcp://1.2.3.4:55a"),
+            "the endpoint tcp://1.2.3.4:55a has port 55a, which is not a TCP port (1 to 65535, or "
+            "* for any free port).");
+  EXPECT_EQ(bind("ipc://"), "the endpoint ipc:// names no path.");
+  EXPECT_EQ(connect("tcp://a b:1"), "the endpoint \"tcp://a b:1\" contains white space.");
 }
 
 }  // namespace
