@@ -72,6 +72,7 @@ class Scheduler {
     summary_.total = static_cast<int64_t>(jobs_.size());
     summary_.done = counts.done;
     summary_.failed = counts.failed;
+    done_at_open_ = counts.done;
     // Everything not pending is finished (done or failed); leases of a dead run were put back
     // to pending when the store was opened.
     for (Slot& slot : slots_) slot.state = JobState::done;
@@ -140,6 +141,7 @@ class Scheduler {
   std::mt19937_64 rng_;
   uint64_t next_token_ = 0;
   Summary summary_;
+  int64_t done_at_open_ = 0;  // results the file held before this run
   std::vector<std::string> unreachable_;          // workers found gone while sending
   std::set<std::string> refused_;                 // identities already refused
   std::map<std::string, RateLimited> peer_logs_;  // by kind of line
@@ -520,6 +522,8 @@ Summary Scheduler::run(const std::atomic<int>& stop_requests) {
     if (summary_.exit_code != kExitError) log_ << "coordinator: " << *error << std::endl;
     summary_.exit_code = kExitError;
   }
+  // Say what the file holds: after a failed commit, results accepted in memory were not stored.
+  summary_.done = done_at_open_ + writer_->results_committed();
   summary_.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   if (summary_.exit_code == kExitDone) {
     summary_.exit_code = interrupted           ? kExitInterrupted
@@ -528,7 +532,10 @@ Summary Scheduler::run(const std::atomic<int>& stop_requests) {
   }
 
   std::ostringstream line;
-  line << "coordinator: search " << spec_.name << (interrupted ? " interrupted" : " finished")
+  const char* ending = interrupted                       ? " interrupted"
+                       : summary_.exit_code == kExitError ? " stopped"
+                                                          : " finished";
+  line << "coordinator: search " << spec_.name << ending
        << ": " << summary_.done << "/" << summary_.total << " done, " << summary_.failed
        << " failed; this run dispatched " << summary_.dispatched << " job(s), accepted "
        << summary_.results << " result(s), dropped " << summary_.late_dropped

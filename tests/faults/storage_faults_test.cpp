@@ -324,6 +324,14 @@ TEST_F(StorageFaults, FullDiskMidSearchKeepsResultsAndResumeFinishes) {
             << std::endl;
   EXPECT_GT(before.size(), 0u) << "the disk should fill up mid-search, not at creation";
   EXPECT_LT(before.size(), 200u) << "the disk should fill up mid-search";
+  // The closing summary counts what was stored, not what was accepted before the disk filled.
+  const std::string summary = "search fill-the-disk stopped: ";
+  const auto at = full.output.find(summary);
+  ASSERT_NE(at, std::string::npos) << full.output;
+  EXPECT_EQ(full.output.substr(at + summary.size(), 40).rfind(
+                std::to_string(before.size()) + "/200 done", 0),
+            0u)
+      << full.output;
 
   // Space freed: resume finishes and keeps what was there.
   if (disk.mounted()) {
