@@ -21,14 +21,6 @@ if(SWARMGRID_WERROR)
   add_compile_options(-Werror)
 endif()
 
-# The release string every result and `swarmgrid --version` carries.
-execute_process(COMMAND git describe --tags --always --dirty
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE SWARMGRID_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT SWARMGRID_GIT_DESCRIBE)
-  set(SWARMGRID_GIT_DESCRIBE "${PROJECT_VERSION}")
-endif()
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _build_type_upper)
 set(SWARMGRID_CXX_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_build_type_upper}} -ffp-contract=off -fno-fast-math -fno-math-errno")
 string(STRIP "${SWARMGRID_CXX_FLAGS}" SWARMGRID_CXX_FLAGS)

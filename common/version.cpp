@@ -1,5 +1,6 @@
 #include "common/version.h"
 
+#include "common/release.h"
 #include "common/version_build.h"
 #include "sim/version.h"
 
