@@ -17,24 +17,15 @@ namespace swarmgrid::cli {
 namespace {
 
 struct CoordinatorFlags {
-  std::string preset, spec_file, db;
+  SearchFlags search;
   coordinator::Options options;
-  std::string progress = "auto";
   std::string curve_secret, allow;
   bool insecure = false;
 };
 
-coordinator::ProgressMode parse_progress(const std::string& text) {
-  if (text == "auto") return coordinator::ProgressMode::automatic;
-  if (text == "bar") return coordinator::ProgressMode::bar;
-  if (text == "lines") return coordinator::ProgressMode::lines;
-  if (text == "none") return coordinator::ProgressMode::none;
-  throw InputError("--progress must be auto, bar, lines or none, not \"" + text + "\".");
-}
-
 int run_coordinator(CoordinatorFlags& f) {
-  f.options.progress = parse_progress(f.progress);
-  const Spec spec = load_search_spec(f.preset, f.spec_file);
+  f.options.progress = parse_progress(f.search.progress);
+  const Spec spec = load_search_spec(f.search.preset, f.search.spec_file);
   if (f.curve_secret.empty() != f.allow.empty()) {
     throw InputError("give both --curve-secret and --allow, or neither.");
   }
@@ -58,7 +49,7 @@ int run_coordinator(CoordinatorFlags& f) {
   std::optional<coordinator::ZapHandler> zap;
   if (curve) zap.emplace(context, allowed, std::cerr);
   zmq::socket_t router = coordinator::listen(context, f.options.bind, keys ? &*keys : nullptr);
-  Store store = open_search(f.db, spec, "swarmgrid coordinator", std::cerr);
+  Store store = open_search(f.search.db, spec, "swarmgrid coordinator", std::cerr);
   install_stop_signals();
   std::cerr << "coordinator: listening on " << f.options.bind
             << (curve ? " with CURVE, " + std::to_string(allowed.size()) + " allowed key(s)"
@@ -80,13 +71,7 @@ Command add_coordinator_command(CLI::App& app) {
       "the same --db resumes the search; a spec that only adds axis values or seeds extends it. "
       "Exit status: 0 all jobs done, 2 bad input, 4 some jobs failed for good, 130 stopped by "
       "a signal (resumable).");
-  sub->add_option("--preset", f->preset, "A built-in search (`swarmgrid presets`)")
-      ->type_name("NAME");
-  sub->add_option("--spec", f->spec_file, "A search spec file (docs/spec.md)")
-      ->type_name("FILE.json");
-  sub->add_option("--db", f->db, "The results database (created, resumed or extended)")
-      ->type_name("FILE")
-      ->required();
+  add_search_flags(sub, f->search);
   sub->add_option("--bind", f->options.bind,
                   "Endpoint workers connect to: tcp://HOST:PORT or ipc://PATH")
       ->type_name("ENDPOINT")
@@ -101,10 +86,6 @@ Command add_coordinator_command(CLI::App& app) {
       ->type_name("DIR_OR_FILE");
   sub->add_flag("--insecure", f->insecure,
                 "Serve a non-loopback endpoint without CURVE (anyone reaching it can join)");
-  sub->add_option("--progress", f->progress,
-                  "auto (a bar on a terminal, lines otherwise), bar, lines or none")
-      ->type_name("MODE")
-      ->capture_default_str();
   // Test knobs, hidden from --help: they make fault tests fast and observable (the Options
   // structs in coordinator/coordinator.h and worker/worker.h say what each does).
   sub->add_option("--heartbeat-ms", f->options.heartbeat_ms, "Heartbeat interval")->group("");

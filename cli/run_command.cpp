@@ -19,34 +19,20 @@ namespace swarmgrid::cli {
 namespace {
 
 struct RunFlags {
-  std::string preset, spec_file, db;
+  SearchFlags search;
   int threads = 0;
-  std::string progress = "auto";
   coordinator::Options coordinator;
   worker::Options worker;
 };
 
 int run_run(RunFlags& f) {
-  if (f.threads < 0 || f.threads > proto::kMaxThreads) {
-    throw InputError("--threads must be from 0 (every core) to " +
-                     std::to_string(proto::kMaxThreads) + ".");
-  }
-  if (f.progress == "auto") {
-    f.coordinator.progress = coordinator::ProgressMode::automatic;
-  } else if (f.progress == "bar") {
-    f.coordinator.progress = coordinator::ProgressMode::bar;
-  } else if (f.progress == "lines") {
-    f.coordinator.progress = coordinator::ProgressMode::lines;
-  } else if (f.progress == "none") {
-    f.coordinator.progress = coordinator::ProgressMode::none;
-  } else {
-    throw InputError("--progress must be auto, bar, lines or none, not \"" + f.progress + "\".");
-  }
-  const Spec spec = load_search_spec(f.preset, f.spec_file);
+  check_threads(f.threads);
+  f.coordinator.progress = parse_progress(f.search.progress);
+  const Spec spec = load_search_spec(f.search.preset, f.search.spec_file);
   zmq::context_t context(1);
   const std::string endpoint = "inproc://swarmgrid-run-" + std::to_string(::getpid());
   zmq::socket_t router = coordinator::listen(context, endpoint);
-  Store store = open_search(f.db, spec, "swarmgrid run", std::cerr);
+  Store store = open_search(f.search.db, spec, "swarmgrid run", std::cerr);
   install_stop_signals();
 
   f.coordinator.bind = endpoint;
@@ -92,19 +78,9 @@ Command add_run_command(CLI::App& app) {
   sub->footer(
       "Interrupt it (Ctrl-C) and run the same command again to resume. Exit status: 0 all "
       "jobs done, 2 bad input, 4 some jobs failed for good, 130 interrupted (resumable).");
-  sub->add_option("--preset", f->preset, "A built-in search (`swarmgrid presets`)")
-      ->type_name("NAME");
-  sub->add_option("--spec", f->spec_file, "A search spec file (docs/spec.md)")
-      ->type_name("FILE.json");
-  sub->add_option("--db", f->db, "The results database (created, resumed or extended)")
-      ->type_name("FILE")
-      ->required();
+  add_search_flags(sub, f->search);
   sub->add_option("--threads", f->threads, "Simulation threads (default: every core)")
       ->type_name("N");
-  sub->add_option("--progress", f->progress,
-                  "auto (a bar on a terminal, lines otherwise), bar, lines or none")
-      ->type_name("MODE")
-      ->capture_default_str();
   // Test knobs, hidden from --help: they make fault tests fast and observable (the Options
   // structs in coordinator/coordinator.h and worker/worker.h say what each does).
   sub->add_option("--progress-every-ms", f->coordinator.progress_every_ms, "Progress line period")

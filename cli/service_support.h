@@ -1,7 +1,8 @@
 #pragma once
 
-// What `swarmgrid run`, `coordinator` and `worker` share: stop requests from SIGINT/SIGTERM,
-// durations on the command line, and opening a search's store with a report of what was found.
+// What `swarmgrid run`, `coordinator` and `worker` share: the search flags, stop requests from
+// SIGINT/SIGTERM, durations and thread counts on the command line, and opening a search's store
+// with a report of what was found.
 
 #include <signal.h>
 
@@ -15,6 +16,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "coordinator/coordinator.h"
 #include "common/spec.h"
 #include "common/store.h"
 #include "proto/messages.h"
@@ -79,6 +81,42 @@ inline std::string own_command_line(const std::string& fallback) {
     if (c == '\0') c = ' ';
   }
   return raw;
+}
+
+// The flags naming a search and its database, and how progress is shown (run, coordinator).
+struct SearchFlags {
+  std::string preset, spec_file, db;
+  std::string progress = "auto";
+};
+
+inline void add_search_flags(CLI::App* sub, SearchFlags& f) {
+  sub->add_option("--preset", f.preset, "A built-in search (`swarmgrid presets`)")
+      ->type_name("NAME");
+  sub->add_option("--spec", f.spec_file, "A search spec file (docs/spec.md)")
+      ->type_name("FILE.json");
+  sub->add_option("--db", f.db, "The results database (created, resumed or extended)")
+      ->type_name("FILE")
+      ->required();
+  sub->add_option("--progress", f.progress,
+                  "auto (a bar on a terminal, lines otherwise), bar, lines or none")
+      ->type_name("MODE")
+      ->capture_default_str();
+}
+
+inline coordinator::ProgressMode parse_progress(const std::string& text) {
+  if (text == "auto") return coordinator::ProgressMode::automatic;
+  if (text == "bar") return coordinator::ProgressMode::bar;
+  if (text == "lines") return coordinator::ProgressMode::lines;
+  if (text == "none") return coordinator::ProgressMode::none;
+  throw InputError("--progress must be auto, bar, lines or none, not \"" + text + "\".");
+}
+
+// --threads N: 0 means every core.
+inline void check_threads(int threads) {
+  if (threads < 0 || threads > proto::kMaxThreads) {
+    throw InputError("--threads must be from 0 (every core) to " +
+                     std::to_string(proto::kMaxThreads) + ".");
+  }
 }
 
 // --preset NAME or --spec FILE, exactly one.

@@ -21,10 +21,7 @@ struct WorkerFlags {
 
 int run_worker(WorkerFlags& f) {
   f.options.patience = parse_duration(f.patience, "--patience");
-  if (f.options.threads < 0 || f.options.threads > proto::kMaxThreads) {
-    throw InputError("--threads must be from 0 (every core) to " +
-                     std::to_string(proto::kMaxThreads) + ".");
-  }
+  check_threads(f.options.threads);
   if (f.options.heartbeat_ms <= 0) throw InputError("--heartbeat-ms must be positive.");
   const std::string malformed =
       proto::endpoint_problem(f.options.endpoint, proto::EndpointUse::connect);
