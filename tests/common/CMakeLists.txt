@@ -3,7 +3,7 @@ find_package(SQLite3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
-foreach(name decimal_test spec_test store_test query_test)
+foreach(name decimal_test spec_test store_test query_test published_results_test)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE swarmgrid_common GTest::gtest_main)
   gtest_discover_tests(${name} PROPERTIES LABELS common)
