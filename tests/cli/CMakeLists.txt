@@ -5,7 +5,6 @@ gtest_discover_tests(scenario_json_test PROPERTIES LABELS cli)
 
 # Runs the built binary; its path comes in as a compile definition.
 add_executable(cli_test cli_test.cpp)
-target_link_libraries(cli_test PRIVATE swarmgrid_common swarmgrid_proto GTest::gtest_main)
-target_compile_definitions(cli_test PRIVATE SWARMGRID_EXE="$<TARGET_FILE:swarmgrid>")
-add_dependencies(cli_test swarmgrid)
+target_link_libraries(cli_test PRIVATE swarmgrid_common swarmgrid_proto swarmgrid_test_support
+                                       GTest::gtest_main)
 gtest_discover_tests(cli_test PROPERTIES LABELS cli)

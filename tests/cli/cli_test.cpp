@@ -1,9 +1,6 @@
 // Runs the built `swarmgrid` binary as a real process and checks what a user sees.
 
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -15,10 +12,9 @@
 #include <vector>
 
 #include "common/scenario_json.h"
+#include "process.h"
 #include "proto/messages.h"
 #include "sim/version.h"
-
-extern char** environ;
 
 namespace swarmgrid {
 namespace {
@@ -26,17 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct Outcome {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using Outcome = test::Captured;
 
 void spit(const fs::path& path, const std::string& text) {
   std::ofstream(path) << text;
@@ -52,35 +38,7 @@ class Cli : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   // Runs swarmgrid with `args`, stdout and stderr captured through files in the temp dir.
-  Outcome run(const std::vector<std::string>& args) {
-    const std::string exe = SWARMGRID_EXE;
-    std::vector<std::string> all = {exe};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const std::string out_path = (dir_ / "stdout").string(), err_path = (dir_ / "stderr").string();
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    pid_t pid = 0;
-    Outcome o;
-    const int rc = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) {
-      ADD_FAILURE() << "cannot start " << exe;
-      return o;
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    o.out = slurp(out_path);
-    o.err = slurp(err_path);
-    return o;
-  }
+  Outcome run(const std::vector<std::string>& args) { return test::run_captured(args, dir_); }
 
   json run_json(const std::vector<std::string>& args) {
     const Outcome o = run(args);

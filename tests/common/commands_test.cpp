@@ -2,70 +2,33 @@
 // process: what a user sees on stdout, stderr and in the exit code.
 
 #include <cairo.h>
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "common/query.h"
+#include "process.h"
 #include "tests/common/test_util.h"
-
-extern char** environ;
 
 namespace swarmgrid {
 namespace {
 
 using nlohmann::json;
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using Outcome = test::Captured;
 
 class Commands : public ::testing::Test {
  protected:
   test::TempDir dir;
 
-  Outcome run(std::vector<std::string> args) {
-    args.insert(args.begin(), SWARMGRID_EXE);
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const std::string out = dir.file("stdout"), err = dir.file("stderr");
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    pid_t pid = 0;
-    Outcome o;
-    if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) == 0) {
-      int status = 0;
-      waitpid(pid, &status, 0);
-      o.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    }
-    posix_spawn_file_actions_destroy(&actions);
-    o.out = slurp(out);
-    o.err = slurp(err);
-    return o;
-  }
+  Outcome run(const std::vector<std::string>& args) { return test::run_captured(args, dir.path()); }
 
   // A user error: exit 2 and exactly one line on stderr that contains `phrase`.
   void expect_refusal(const Outcome& o, const std::string& phrase) {
-    EXPECT_EQ(o.code, 2) << o.err;
+    EXPECT_EQ(o.exit_code, 2) << o.err;
     EXPECT_NE(o.err.find(phrase), std::string::npos) << o.err;
     EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
   }
@@ -90,7 +53,7 @@ class Commands : public ::testing::Test {
 
 TEST_F(Commands, PresetsListsNamesAndJobCounts) {
   const Outcome o = run({"presets"});
-  ASSERT_EQ(o.code, 0) << o.err;
+  ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_NE(o.out.find("paper-grid            13230"), std::string::npos) << o.out;
   EXPECT_NE(o.out.find("paper-validation        200"), std::string::npos) << o.out;
   EXPECT_NE(o.out.find("demo"), std::string::npos);
@@ -99,7 +62,7 @@ TEST_F(Commands, PresetsListsNamesAndJobCounts) {
 
 TEST_F(Commands, SpecShowPrintsAFullSpecThatParsesBack) {
   const Outcome o = run({"spec", "show", "paper-grid"});
-  ASSERT_EQ(o.code, 0) << o.err;
+  ASSERT_EQ(o.exit_code, 0) << o.err;
   const json j = json::parse(o.out);
   EXPECT_EQ(j["seeds"], 30);
   EXPECT_EQ(j["jobs"], 13230);
@@ -112,7 +75,7 @@ TEST_F(Commands, SpecShowPrintsAFullSpecThatParsesBack) {
   const std::string file = dir.file("spec.json");
   std::ofstream(file) << o.out;
   const Outcome again = run({"spec", "show", file});
-  ASSERT_EQ(again.code, 0) << again.err;
+  ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(json::parse(again.out), j);
 }
 
@@ -130,41 +93,41 @@ TEST_F(Commands, SpecShowRefusesBadSpecsWithASentence) {
 TEST_F(Commands, StatusQueryHeatmapRetry) {
   const std::string db = filled_store();
   Outcome o = run({"status", "--db", db});
-  ASSERT_EQ(o.code, 0) << o.err;
+  ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_NE(o.out.find("test-small"), std::string::npos);
   EXPECT_NE(o.out.find("98 done"), std::string::npos) << o.out;
   EXPECT_NE(o.out.find("2 failed"), std::string::npos) << o.out;
   EXPECT_NE(o.out.find("vm:1"), std::string::npos) << o.out;
 
   o = run({"query", "cells", "--db", db, "--format", "csv"});
-  ASSERT_EQ(o.code, 0) << o.err;
+  ASSERT_EQ(o.exit_code, 0) << o.err;
   Store store = Store::open_existing(db, false);
   EXPECT_EQ(o.out, format_table(query_cells(store), Format::csv));
   EXPECT_EQ(std::count(o.out.begin(), o.out.end(), '\n'), 26);  // header + 25 cells
   o = run({"query", "cells", "--db", db});
-  ASSERT_EQ(o.code, 0) << o.err;
+  ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_NE(o.out.find("mean_cost"), std::string::npos);
   o = run({"query", "jobs", "--db", db, "--format", "json"});
-  ASSERT_EQ(o.code, 0) << o.err;
+  ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_EQ(json::parse(o.out).size(), 98u);
   expect_refusal(run({"query", "cells", "--db", db, "--format", "xml"}), "--format");
 
   const std::string png = dir.file("fig.png");
   o = run({"heatmap", "--db", db, "--out", png});
-  ASSERT_EQ(o.code, 0) << o.err;
+  ASSERT_EQ(o.exit_code, 0) << o.err;
   cairo_surface_t* s = cairo_image_surface_create_from_png(png.c_str());
   ASSERT_EQ(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
   EXPECT_EQ(cairo_image_surface_get_width(s), 900);
   EXPECT_EQ(cairo_image_surface_get_height(s), 760);
   cairo_surface_destroy(s);
   o = run({"heatmap", "--db", db});
-  ASSERT_EQ(o.code, 0) << o.err;
+  ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_NE(o.out.find("\x1b[48;5;"), std::string::npos);
   expect_refusal(run({"heatmap", "--db", db, "--x", "groups"}), "has no axis \"groups\"");
   expect_refusal(run({"heatmap", "--db", db, "--fix", "vl2"}), "--fix must be AXIS=VALUE");
 
   o = run({"retry", "--db", db});
-  ASSERT_EQ(o.code, 0) << o.err;
+  ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_NE(o.out.find("2 failed jobs put back to pending"), std::string::npos) << o.out;
   EXPECT_EQ(store.counts().pending, 2);
   EXPECT_EQ(store.counts().failed, 0);
@@ -178,7 +141,7 @@ TEST_F(Commands, ReadCommandsRefuseFilesThatAreNotStores) {
   }
   expect_refusal(run({"query", "cells", "--db", notes}), "not a swarmgrid database");
   expect_refusal(run({"heatmap", "--db", notes}), "not a swarmgrid database");
-  EXPECT_EQ(slurp(notes), "not a database\n");
+  EXPECT_EQ(test::read_file(notes), "not a database\n");
   expect_refusal(run({"status", "--db", dir.file("missing.db")}), "does not exist");
   expect_refusal(run({"status", "--db", dir.file("")}), "is a directory");
 }

@@ -3,16 +3,10 @@
 #   ctest --test-dir BUILD -L faults
 find_package(SQLite3 REQUIRED)
 
-# The helpers of tests/service (fork/exec of the real binary, temp dirs, free ports).
-add_library(faults_support STATIC ../service/process.cpp spawn.cpp)
-target_include_directories(faults_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(faults_support PUBLIC SWARMGRID_EXE="$<TARGET_FILE:swarmgrid>")
-add_dependencies(faults_support swarmgrid)
-
 # 1. A search of 300 jobs under SIGKILL/SIGSTOP of workers and SIGKILL of the coordinator,
 # compared bit for bit with an undisturbed run. Three schedules.
 add_executable(process_faults process_faults.cpp)
-target_link_libraries(process_faults PRIVATE faults_support SQLite::SQLite3
+target_link_libraries(process_faults PRIVATE swarmgrid_test_support SQLite::SQLite3
                       nlohmann_json::nlohmann_json)
 foreach(seed 1 2 3)
   add_test(NAME faults_process_schedule_${seed} COMMAND process_faults --seed ${seed})
@@ -21,11 +15,11 @@ endforeach()
 
 # 2. Storage faults and 4. the CLI's user-facing errors.
 add_executable(storage_faults_test storage_faults_test.cpp)
-target_link_libraries(storage_faults_test PRIVATE faults_support SQLite::SQLite3 GTest::gtest_main)
+target_link_libraries(storage_faults_test PRIVATE swarmgrid_test_support SQLite::SQLite3 GTest::gtest_main)
 gtest_discover_tests(storage_faults_test PROPERTIES LABELS faults TIMEOUT 300)
 
 add_executable(cli_errors_test cli_errors_test.cpp)
-target_link_libraries(cli_errors_test PRIVATE faults_support GTest::gtest_main)
+target_link_libraries(cli_errors_test PRIVATE swarmgrid_test_support GTest::gtest_main)
 gtest_discover_tests(cli_errors_test PROPERTIES LABELS faults TIMEOUT 120)
 
 # 3. The fuzz targets: configure and build tests/fuzz with clang in a tree of its own, then run

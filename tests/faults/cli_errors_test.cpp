@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "../service/process.h"
+#include "process.h"
 #include "spawn.h"
 
 namespace swarmgrid::test {

@@ -27,7 +27,8 @@
 #include <thread>
 #include <vector>
 
-#include "../service/process.h"
+#include "process.h"
+#include "sql.h"
 
 namespace swarmgrid::test {
 namespace {
@@ -54,40 +55,16 @@ void check(bool ok, const std::string& what) {
   }
 }
 
-class Db {
- public:
-  explicit Db(const std::filesystem::path& path) {
-    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-      check(false, "cannot open " + path.string());
-    }
-    sqlite3_busy_timeout(db_, 5000);
-  }
-  ~Db() { sqlite3_close(db_); }
-  Db(const Db&) = delete;
-  Db& operator=(const Db&) = delete;
-  sqlite3* get() const { return db_; }
-  // The first column of the first row as an integer; -1 when the query fails or gives nothing.
-  int64_t scalar(const std::string& sql) const {
-    sqlite3_stmt* st = nullptr;
-    int64_t out = -1;
-    if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr) == SQLITE_OK &&
-        sqlite3_step(st) == SQLITE_ROW) {
-      out = sqlite3_column_int64(st, 0);
-    }
-    sqlite3_finalize(st);
-    return out;
-  }
-
- private:
-  sqlite3* db_ = nullptr;
-};
-
 // Committed results so far (0 before the coordinator has created its tables).
 int64_t results_in(const std::filesystem::path& db) {
   if (!std::filesystem::exists(db)) return 0;
-  Db d(db);
-  if (d.scalar("SELECT count(*) FROM sqlite_master WHERE name = 'results'") != 1) return 0;
-  return std::max<int64_t>(d.scalar("SELECT count(*) FROM results"), 0);
+  try {
+    SqlFile d(db);
+    if (d.scalar("SELECT count(*) FROM sqlite_master WHERE name = 'results'") != 1) return 0;
+    return std::max<int64_t>(d.scalar("SELECT count(*) FROM results"), 0);
+  } catch (const std::runtime_error&) {
+    return 0;  // the coordinator is still creating the file
+  }
 }
 
 // The metrics of one result that must not depend on who ran it or when.
@@ -110,7 +87,7 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
 
 // job key -> metrics, read from one store file.
 std::vector<std::pair<std::string, Metrics>> metrics_by_key(const std::filesystem::path& db) {
-  Db d(db);
+  SqlFile d(db);
   std::vector<std::pair<std::string, Metrics>> out;
   sqlite3_stmt* st = nullptr;
   const char* sql =
@@ -143,7 +120,7 @@ std::vector<std::pair<std::string, Metrics>> metrics_by_key(const std::filesyste
 // Every job of the file has exactly one result (the schema's UNIQUE makes "more" impossible;
 // these count it anyway).
 void check_exactly_once(const std::filesystem::path& db, const std::string& which) {
-  Db d(db);
+  SqlFile d(db);
   const int64_t jobs = d.scalar("SELECT count(*) FROM jobs");
   check(jobs == kJobs, which + ": " + std::to_string(jobs) + " jobs, expected 300");
   check(d.scalar("SELECT count(*) FROM results") == jobs, which + ": results != jobs");
@@ -357,7 +334,7 @@ int main_impl(uint64_t seed) {
   check(differing == 0, std::to_string(differing) + " job(s) differ from the undisturbed run");
   // The same comparison in plain SQL over both files, as a user would write it.
   {
-    Db d(driver.db_);
+    SqlFile d(driver.db_);
     const std::string attach = "ATTACH DATABASE '" + reference.string() + "' AS ref";
     sqlite3_exec(d.get(), attach.c_str(), nullptr, nullptr, nullptr);
     const int64_t equal = d.scalar(
@@ -380,7 +357,7 @@ int main_impl(uint64_t seed) {
   }
   int64_t attempts = 0, requeued = 0, runs = 0;
   {
-    Db d(driver.db_);
+    SqlFile d(driver.db_);
     attempts = d.scalar("SELECT sum(attempts) FROM jobs");
     requeued = d.scalar("SELECT sum(requeued) FROM provenance");
     runs = d.scalar("SELECT count(*) FROM provenance");

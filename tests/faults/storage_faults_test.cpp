@@ -16,7 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "../service/process.h"
+#include "process.h"
+#include "sql.h"
 #include "spawn.h"
 
 namespace swarmgrid::test {
@@ -64,54 +65,15 @@ void expect_one_sentence(const Outcome& o, const std::string& needle, const std:
   std::cout << "  " << what << ": exit " << o.code << ": " << lines[0] << std::endl;
 }
 
-class Sql {
- public:
-  explicit Sql(const std::filesystem::path& path, bool writable = false) {
-    const int flags = writable ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE : SQLITE_OPEN_READONLY;
-    EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db_, flags, nullptr), SQLITE_OK) << path;
-    sqlite3_busy_timeout(db_, 5000);
-  }
-  ~Sql() { sqlite3_close(db_); }
-  Sql(const Sql&) = delete;
-  Sql& operator=(const Sql&) = delete;
-  std::vector<std::vector<std::string>> rows(const std::string& sql) const {
-    std::vector<std::vector<std::string>> out;
-    sqlite3_stmt* st = nullptr;
-    if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr) != SQLITE_OK) {
-      ADD_FAILURE() << sql << ": " << sqlite3_errmsg(db_);
-      return out;
-    }
-    while (sqlite3_step(st) == SQLITE_ROW) {
-      std::vector<std::string> row;
-      for (int i = 0; i < sqlite3_column_count(st); ++i) {
-        const auto* text = sqlite3_column_text(st, i);
-        row.emplace_back(text ? reinterpret_cast<const char*>(text) : "");
-      }
-      out.push_back(std::move(row));
-    }
-    sqlite3_finalize(st);
-    return out;
-  }
-  void exec(const std::string& sql) {
-    char* error = nullptr;
-    EXPECT_EQ(sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &error), SQLITE_OK)
-        << sql << ": " << (error ? error : "");
-    sqlite3_free(error);
-  }
-
- private:
-  sqlite3* db_ = nullptr;
-};
-
 std::string integrity(const std::filesystem::path& db) {
-  Sql s(db);
+  SqlFile s(db);
   const auto r = s.rows("PRAGMA integrity_check");
   return r.empty() ? "no answer" : r[0][0];
 }
 
 // job key -> every stored metric of its result, as SQL text (exact for doubles via printf %!).
 std::map<std::string, std::string> results_of(const std::filesystem::path& db) {
-  Sql s(db);
+  SqlFile s(db);
   std::map<std::string, std::string> out;
   for (const auto& row :
        s.rows("SELECT j.key, printf('%!.17g %!.17g %!.17g %!.17g %s %d', r.cost, r.d, r.u, "
@@ -201,7 +163,7 @@ TEST_F(StorageFaults, DirectoryIsRefused) {
 TEST_F(StorageFaults, ForeignSqliteFileIsRefusedUntouched) {
   const auto db = dir / "customers.db";
   {
-    Sql s(db, true);
+    SqlFile s(db, true);
     s.exec("CREATE TABLE customers (id INTEGER PRIMARY KEY, name TEXT)");
     s.exec("INSERT INTO customers (name) VALUES ('Ada'), ('Grace')");
   }
@@ -225,7 +187,7 @@ TEST_F(StorageFaults, FutureSchemaVersionIsRefusedUntouched) {
   finished_search(db);
   const auto before = results_of(db);
   {
-    Sql s(db, true);
+    SqlFile s(db, true);
     s.exec("PRAGMA user_version = 2");
   }
   const std::string bytes = read_file(db);
@@ -343,7 +305,7 @@ TEST_F(StorageFaults, FullDiskMidSearchKeepsResultsAndResumeFinishes) {
   const auto after = results_of(db);
   EXPECT_EQ(after.size(), 200u);
   expect_kept(before, after, "disk full");
-  Sql s(db);
+  SqlFile s(db);
   EXPECT_EQ(s.rows("SELECT count(*) FROM jobs WHERE state = 'done'")[0][0], "200");
   EXPECT_EQ(s.rows("SELECT count(*) FROM series")[0][0], std::to_string(200 * 201));
   EXPECT_EQ(s.rows("SELECT count(DISTINCT job_id) FROM series")[0][0], "200");

@@ -6,8 +6,6 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_executable(report_test report_test.cpp)
-target_link_libraries(report_test PRIVATE swarmgrid_common SQLite::SQLite3 PkgConfig::CAIRO
-                                          GTest::gtest_main)
-target_compile_definitions(report_test PRIVATE SWARMGRID_EXE="$<TARGET_FILE:swarmgrid>")
-add_dependencies(report_test swarmgrid)
+target_link_libraries(report_test PRIVATE swarmgrid_common swarmgrid_test_support SQLite::SQLite3
+                                          PkgConfig::CAIRO GTest::gtest_main)
 gtest_discover_tests(report_test PROPERTIES LABELS report)

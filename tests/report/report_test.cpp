@@ -3,12 +3,8 @@
 // from the series table, and render puts robot-coloured pixels where the simulation put robots.
 
 #include <cairo.h>
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
 #include <sqlite3.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -25,39 +21,18 @@
 #include "common/query.h"
 #include "common/render.h"
 #include "common/report.h"
+#include "process.h"
 #include "sim/epuck.h"
 #include "sim/world.h"
-
-extern char** environ;
 
 namespace swarmgrid {
 namespace {
 
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "swarmgrid-report-XXXXXX").string();
-    if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
+using test::TempDir;
 
- private:
-  fs::path path_;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string slurp(const std::string& path) { return test::read_file(path); }
 
 // Runs every job of `spec` into a fresh store at `path`, as a worker would.
 void build_db(const std::string& path, const nlohmann::json& spec_json) {
@@ -359,39 +334,10 @@ TEST(Report, RefusesDatabasesItCannotUse) {
 // ------------------------------------------------------------------------------------------
 // The commands as processes.
 
-struct Outcome {
-  int exit_code = -1;
-  std::string out, err;
-};
+using Outcome = test::Captured;
 
 Outcome run(const TempDir& dir, const std::vector<std::string>& args) {
-  const std::string exe = SWARMGRID_EXE;
-  std::vector<std::string> all = {exe};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const std::string out_path = dir.file("stdout"), err_path = dir.file("stderr");
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  pid_t pid = 0;
-  Outcome o;
-  const int rc = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    ADD_FAILURE() << "cannot start " << exe;
-    return o;
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  o.out = slurp(out_path);
-  o.err = slurp(err_path);
-  return o;
+  return test::run_captured(args, dir.path());
 }
 
 void expect_refused(const TempDir& dir, const std::vector<std::string>& args,

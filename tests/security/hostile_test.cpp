@@ -5,7 +5,6 @@
 // kind of trouble rate-limited rather than once per message.
 
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <memory>
 #include <string>
@@ -13,6 +12,7 @@
 #include <zmq.hpp>
 
 #include "process.h"
+#include "sql.h"
 #include "proto/codec.h"
 #include "proto/wire.h"
 
@@ -49,19 +49,6 @@ proto::Ready ready(const std::string& name) {
   r.worker = name;
   r.threads = 1;
   return r;
-}
-
-int64_t scalar(sqlite3* db, const std::string& sql) {
-  sqlite3_stmt* st = nullptr;
-  int64_t n = -1;
-  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr) == SQLITE_OK &&
-      sqlite3_step(st) == SQLITE_ROW) {
-    n = sqlite3_column_int64(st, 0);
-  } else {
-    ADD_FAILURE() << sql << ": " << sqlite3_errmsg(db);
-  }
-  sqlite3_finalize(st);
-  return n;
 }
 
 TEST(Hostile, CoordinatorKeepsServingARealWorkerAndStoresNothingFromBadPeers) {
@@ -149,15 +136,13 @@ TEST(Hostile, CoordinatorKeepsServingARealWorkerAndStoresNothingFromBadPeers) {
   EXPECT_EQ(coordinator.wait(), 0) << coordinator.log();
   flood.clear();
 
-  sqlite3* h = nullptr;
-  ASSERT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-  const int64_t jobs = scalar(h, "SELECT count(*) FROM jobs");
+  const SqlFile h(db);
+  const int64_t jobs = h.scalar("SELECT count(*) FROM jobs");
   EXPECT_GT(jobs, 0);
-  EXPECT_EQ(scalar(h, "SELECT count(*) FROM results"), jobs);
-  EXPECT_EQ(scalar(h, "SELECT count(DISTINCT job_id) FROM results"), jobs);
-  EXPECT_EQ(scalar(h, "SELECT count(*) FROM results WHERE worker <> 'real'"), 0);
-  EXPECT_EQ(scalar(h, "SELECT count(*) FROM results WHERE cost <> cost OR abs(cost) > 1e308"), 0);
-  sqlite3_close(h);
+  EXPECT_EQ(h.scalar("SELECT count(*) FROM results"), jobs);
+  EXPECT_EQ(h.scalar("SELECT count(DISTINCT job_id) FROM results"), jobs);
+  EXPECT_EQ(h.scalar("SELECT count(*) FROM results WHERE worker <> 'real'"), 0);
+  EXPECT_EQ(h.scalar("SELECT count(*) FROM results WHERE cost <> cost OR abs(cost) > 1e308"), 0);
 
   // Each kind is logged, and rate-limited: a few lines in the run, not one per message.
   const std::string log = coordinator.log();

@@ -1,11 +1,7 @@
 # The grid-search service as real processes: coordinator, workers and `swarmgrid run` on
 # loopback TCP and ipc:// sockets, with faults injected (issue 3 "Tests").
-find_package(SQLite3 REQUIRED)
-
-add_executable(service_test service_test.cpp process.cpp)
-target_link_libraries(service_test PRIVATE swarmgrid_common SQLite::SQLite3 GTest::gtest_main)
-target_compile_definitions(service_test PRIVATE SWARMGRID_EXE="$<TARGET_FILE:swarmgrid>")
-add_dependencies(service_test swarmgrid)
+add_executable(service_test service_test.cpp)
+target_link_libraries(service_test PRIVATE swarmgrid_common swarmgrid_test_support GTest::gtest_main)
 gtest_discover_tests(service_test PROPERTIES LABELS service TIMEOUT 300)
 
 # The wire codec: round trips and the decoder's refusals (unit tests, same label).

@@ -17,6 +17,7 @@
 #include "common/spec.h"
 #include "common/store.h"
 #include "process.h"
+#include "sql.h"
 
 namespace swarmgrid::test {
 namespace {
@@ -24,49 +25,11 @@ namespace {
 // Heartbeat of the test coordinators: a worker is dead after 5 of them (1 s).
 const std::string kHeartbeatMs = "200";
 
-class Db {
- public:
-  explicit Db(const std::filesystem::path& path) {
-    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-      ADD_FAILURE() << "cannot open " << path;
-    }
-    sqlite3_busy_timeout(db_, 5000);
-  }
-  ~Db() { sqlite3_close(db_); }
-  std::vector<std::vector<std::string>> rows(const std::string& sql) const {
-    std::vector<std::vector<std::string>> out;
-    sqlite3_stmt* st = nullptr;
-    if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr) != SQLITE_OK) {
-      ADD_FAILURE() << sql << ": " << sqlite3_errmsg(db_);
-      return out;
-    }
-    while (sqlite3_step(st) == SQLITE_ROW) {
-      std::vector<std::string> row;
-      for (int i = 0; i < sqlite3_column_count(st); ++i) {
-        const auto* text = sqlite3_column_text(st, i);
-        row.emplace_back(text ? reinterpret_cast<const char*>(text) : "");
-      }
-      out.push_back(std::move(row));
-    }
-    sqlite3_finalize(st);
-    return out;
-  }
-  int64_t scalar(const std::string& sql) const {
-    const auto r = rows(sql);
-    if (r.empty() || r[0].empty()) return -1;
-    return std::stoll(r[0][0]);
-  }
-  sqlite3* get() const { return db_; }
-
- private:
-  sqlite3* db_ = nullptr;
-};
-
 // Reads a committed count while a coordinator writes (0 before the file has its tables).
 int64_t count_in(const std::filesystem::path& db, const std::string& table,
                  const std::string& where = "1") {
   if (!std::filesystem::exists(db)) return 0;
-  Db d(db);
+  SqlFile d(db);
   const auto r = d.rows("SELECT count(*) FROM sqlite_master WHERE name = '" + table + "'");
   if (r.empty() || r[0][0] != "1") return 0;
   return d.scalar("SELECT count(*) FROM " + table + " WHERE " + where);
@@ -78,7 +41,7 @@ int64_t results_in(const std::filesystem::path& db) {
 
 // Every job of the store has exactly one result.
 void expect_exactly_once(const std::filesystem::path& db) {
-  Db d(db);
+  SqlFile d(db);
   const int64_t jobs = d.scalar("SELECT count(*) FROM jobs");
   EXPECT_GT(jobs, 0);
   EXPECT_EQ(d.scalar("SELECT count(*) FROM results"), jobs);
@@ -175,14 +138,14 @@ TEST(Service, ThreeWorkersGiveExactlyOneResultPerJobEqualToSimulate) {
   for (Process& w : workers) EXPECT_EQ(w.wait(), 0) << w.log();
   expect_exactly_once(db);
   {
-    Db d(db);
+    SqlFile d(db);
     EXPECT_GE(d.scalar("SELECT count(DISTINCT worker) FROM results"), 2)
         << "the jobs should have been shared between the workers";
   }
 
   // Every stored result equals `swarmgrid simulate` for its job, bit for bit.
   const Store store = Store::open_existing(db, false);
-  Db d(db);
+  SqlFile d(db);
   const auto rows = d.rows("SELECT job_id FROM results ORDER BY job_id");
   ASSERT_EQ(rows.size(), store.jobs().size());
   sqlite3_stmt* st = nullptr;
@@ -251,7 +214,7 @@ TEST(Service, KilledWorkersJobsAreRedoneElsewhere) {
               log.find("worker victim went silent") != std::string::npos)
       << log;
   // The victim held two leases when it died: they ran again, each counted as an attempt.
-  Db d(db);
+  SqlFile d(db);
   EXPECT_GE(d.scalar("SELECT count(*) FROM jobs WHERE attempts = 1"), 1);
   EXPECT_LE(d.scalar("SELECT count(*) FROM results WHERE worker = 'rescuer'"), 100 - before);
   EXPECT_GE(d.scalar("SELECT count(*) FROM results WHERE worker = 'rescuer'"), 100 - before - 4);
@@ -284,7 +247,7 @@ TEST(Service, RestartedCoordinatorFinishesWithoutRerunningFinishedJobs) {
 
   std::set<int64_t> finished;
   {
-    Db d(db);
+    SqlFile d(db);
     for (const auto& row : d.rows("SELECT job_id FROM results"))
       finished.insert(std::stoll(row[0]));
   }
@@ -404,7 +367,7 @@ TEST(Service, TerminatedWorkerFinishesItsJobsAndLeaves) {
   EXPECT_EQ(coordinator.wait(), 0) << coordinator.log();
   EXPECT_EQ(rest.wait(), 0) << rest.log();
   expect_exactly_once(db);
-  Db d(db);
+  SqlFile d(db);
   EXPECT_EQ(d.scalar("SELECT count(*) FROM results WHERE worker = 'leaver'"), 2);
   EXPECT_EQ(d.scalar("SELECT count(*) FROM jobs WHERE attempts > 0"), 0);
 }
@@ -423,7 +386,7 @@ TEST(Service, AJobThatKeepsFailingIsMarkedFailedAndTheSearchGoesOn) {
   EXPECT_NE(read_file(log).find("failed for good after 3 attempts: cannot place 30 robots"),
             std::string::npos)
       << read_file(log);
-  Db d(db);
+  SqlFile d(db);
   EXPECT_EQ(d.scalar("SELECT count(*) FROM jobs WHERE state = 'done' AND robots_per_group = 2"), 2);
   EXPECT_EQ(d.scalar("SELECT count(*) FROM jobs WHERE state = 'failed' AND attempts = 3 AND "
                      "robots_per_group = 10 AND error LIKE 'cannot place 30 robots%'"),
@@ -455,7 +418,7 @@ TEST(Service, ExtendingWithMoreSeedsRunsOnlyTheNewJobs) {
   EXPECT_EQ(total(executions(dir / "first.jobs")), 8);
   std::vector<std::vector<std::string>> old_results;
   {
-    Db d(db);
+    SqlFile d(db);
     old_results = d.rows("SELECT job_id, cost, committed_at FROM results ORDER BY job_id");
   }
   ASSERT_EQ(old_results.size(), 8u);
@@ -468,7 +431,7 @@ TEST(Service, ExtendingWithMoreSeedsRunsOnlyTheNewJobs) {
   const auto second = executions(dir / "second.jobs");
   EXPECT_EQ(total(second), 8) << "only the 8 jobs of seeds 3 and 4 run";
   expect_exactly_once(db);
-  Db d(db);
+  SqlFile d(db);
   EXPECT_EQ(d.scalar("SELECT count(*) FROM jobs"), 16);
   for (const auto& [job, times] : second) {
     EXPECT_EQ(d.scalar("SELECT seed FROM jobs WHERE id = " + std::to_string(job)) >= 3, true);

@@ -6,7 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "../service/process.h"
+#include "process.h"
 
 namespace swarmgrid::test {
 

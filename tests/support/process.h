@@ -19,8 +19,10 @@ using namespace std::chrono_literals;
 class Process {
  public:
   Process() = default;
-  // Starts `swarmgrid args...` with both output streams appended to `log`.
-  Process(const std::vector<std::string>& args, const std::filesystem::path& log);
+  // Starts `swarmgrid args...` with both output streams appended to `log`, or stdout to `log`
+  // and stderr to `err_log` when one is given.
+  Process(const std::vector<std::string>& args, const std::filesystem::path& log,
+          const std::filesystem::path& err_log = {});
   Process(Process&& other) noexcept;
   Process& operator=(Process&& other) noexcept;
   Process(const Process&) = delete;
@@ -44,6 +46,15 @@ class Process {
 int run_swarmgrid(const std::vector<std::string>& args, const std::filesystem::path& log,
                   std::chrono::milliseconds timeout = 60s);
 
+// What a command printed, each stream on its own.
+struct Captured {
+  int exit_code = -1;  // as Process::wait
+  std::string out, err;
+};
+// Runs `swarmgrid args...` to its end with stdout and stderr captured through files in `dir`.
+Captured run_captured(const std::vector<std::string>& args, const std::filesystem::path& dir,
+                      std::chrono::milliseconds timeout = 120s);
+
 std::string read_file(const std::filesystem::path& path);
 void write_file(const std::filesystem::path& path, const std::string& text);
 // Polls `condition` every 20 ms until true (returns true) or the timeout passes (false).
@@ -58,6 +69,7 @@ class TempDir {
   ~TempDir();
   const std::filesystem::path& path() const { return path_; }
   std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
 
  private:
   std::filesystem::path path_;

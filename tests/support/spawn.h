@@ -1,6 +1,6 @@
 #pragma once
 
-// `swarmgrid` runs with what tests/service/process.h does not offer: a resource limit, a
+// `swarmgrid` runs with what process.h does not offer: a resource limit, a
 // dropped uid, a working directory.
 
 #include <filesystem>

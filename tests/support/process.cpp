@@ -16,7 +16,8 @@
 
 namespace swarmgrid::test {
 
-Process::Process(const std::vector<std::string>& args, const std::filesystem::path& log)
+Process::Process(const std::vector<std::string>& args, const std::filesystem::path& log,
+                 const std::filesystem::path& err_log)
     : log_(log) {
   std::vector<std::string> argv_storage;
   argv_storage.push_back(SWARMGRID_EXE);
@@ -32,6 +33,13 @@ Process::Process(const std::vector<std::string>& args, const std::filesystem::pa
       ::dup2(fd, 1);
       ::dup2(fd, 2);
       ::close(fd);
+    }
+    if (!err_log.empty()) {
+      const int err = ::open(err_log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+      if (err >= 0) {
+        ::dup2(err, 2);
+        ::close(err);
+      }
     }
     const int null_in = ::open("/dev/null", O_RDONLY);
     if (null_in >= 0) ::dup2(null_in, 0);
@@ -94,6 +102,21 @@ int run_swarmgrid(const std::vector<std::string>& args, const std::filesystem::p
                   std::chrono::milliseconds timeout) {
   Process p(args, log);
   return p.wait(timeout);
+}
+
+Captured run_captured(const std::vector<std::string>& args, const std::filesystem::path& dir,
+                      std::chrono::milliseconds timeout) {
+  const auto out = dir / "stdout", err = dir / "stderr";
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  Captured c;
+  {
+    Process p(args, out, err);
+    c.exit_code = p.wait(timeout);
+  }
+  c.out = read_file(out);
+  c.err = read_file(err);
+  return c;
 }
 
 std::string read_file(const std::filesystem::path& path) {

@@ -1,0 +1,10 @@
+# What every test folder that runs the real `swarmgrid` binary or reads its databases shares:
+# processes (fork/exec, logs, signals, timeouts, resource limits), temp dirs, free ports, and
+# SQL rows from a store file. Tests include "process.h", "spawn.h" and "sql.h".
+find_package(SQLite3 REQUIRED)
+
+add_library(swarmgrid_test_support STATIC process.cpp spawn.cpp)
+target_include_directories(swarmgrid_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(swarmgrid_test_support PUBLIC SWARMGRID_EXE="$<TARGET_FILE:swarmgrid>")
+target_link_libraries(swarmgrid_test_support PUBLIC SQLite::SQLite3)
+add_dependencies(swarmgrid_test_support swarmgrid)
