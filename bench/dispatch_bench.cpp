@@ -7,8 +7,6 @@
 //   build/dispatch_bench --benchmark_counters_tabular=true
 
 #include <benchmark/benchmark.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -18,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/no_op_job.h"
 #include "common/spec.h"
 #include "common/store.h"
 #include "coordinator/coordinator.h"
@@ -28,35 +27,8 @@
 namespace {
 
 using namespace swarmgrid;
-
-int free_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
-  socklen_t len = sizeof addr;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  ::close(fd);
-  return ntohs(addr.sin_port);
-}
-
-// A result the coordinator accepts (right seed, steps, group count, sim_version) without
-// simulating anything.
-proto::Result no_op(const proto::Job& job) {
-  proto::Result r;
-  r.lease = job.lease;
-  r.seed = job.seed;
-  r.sim_version = sim::kSimVersion;
-  const auto groups = static_cast<size_t>(job.scenario.at("groups").get<int>());
-  r.steps = std::llround(job.scenario.at("duration").get<double>() / 0.1);
-  r.cost = 1;
-  r.d = r.u = r.pc = 0.5;
-  r.d_groups.assign(groups, 0.1);
-  r.u_groups.assign(groups, 0.2);
-  r.pc_groups.assign(groups, 0.3);
-  return r;
-}
+using bench::free_port;
+using bench::no_op;
 
 Spec bench_spec(int seeds) {
   std::ostringstream json;

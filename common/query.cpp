@@ -428,8 +428,7 @@ Heatmap build_heatmap(Store& store, const std::string& x_axis, const std::string
   return h;
 }
 
-std::string heatmap_ansi(const Heatmap& h) {
-  const size_t nx = h.x_values.size(), ny = h.y_values.size();
+std::pair<double, double> ln_cost_range(const Heatmap& h) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const auto& row : h.ln_cost) {
     for (const auto& v : row) {
@@ -441,6 +440,12 @@ std::string heatmap_ansi(const Heatmap& h) {
   }
   if (!(hi >= lo)) lo = hi = 0;
   if (hi == lo) hi = lo + 1;
+  return {lo, hi};
+}
+
+std::string heatmap_ansi(const Heatmap& h) {
+  const size_t nx = h.x_values.size(), ny = h.y_values.size();
+  const auto [lo, hi] = ln_cost_range(h);
   // 256-colour cube index of a viridis colour.
   auto colour = [](double t) {
     const Rgb c = viridis(t);

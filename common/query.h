@@ -45,6 +45,9 @@ struct Heatmap {
 // than one value left unpinned, or a store without results.
 Heatmap build_heatmap(Store& store, const std::string& x_axis, const std::string& y_axis,
                       const std::vector<std::pair<std::string, std::string>>& fixed);
+// The lowest and highest ln(mean cost) over the cells with results: the colour scale's ends
+// (never equal: a flat map gets a unit range; no cells gives [0, 1]).
+std::pair<double, double> ln_cost_range(const Heatmap& heatmap);
 // The figure itself is drawn by write_heatmap_figure (common/render.h), PNG or SVG.
 // A coloured (ANSI 256-colour) terminal rendering with a legend.
 std::string heatmap_ansi(const Heatmap& heatmap);

@@ -283,17 +283,7 @@ void write_arena_panels(const std::vector<ArenaFrame>& frames, const std::string
 void write_heatmap_figure(const Heatmap& h, const std::string& path, int width, int height) {
   const size_t nx = h.x_values.size(), ny = h.y_values.size();
   if (nx == 0 || ny == 0) throw std::invalid_argument("the heatmap has no cells to draw.");
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const auto& row : h.ln_cost) {
-    for (const auto& v : row) {
-      if (v) {
-        lo = std::min(lo, *v);
-        hi = std::max(hi, *v);
-      }
-    }
-  }
-  if (!(hi >= lo)) lo = hi = 0;
-  if (hi == lo) hi = lo + 1;
+  const auto [lo, hi] = ln_cost_range(h);
 
   Canvas canvas(path, width, height);
   cairo_t* cr = canvas.cr();
