@@ -14,6 +14,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -324,9 +325,33 @@ struct GridFacts {
   double mean_above = 0, mean_below = 0, mean_diag = 0;  // mean ln cost per region
   int n_above = 0, n_below = 0, n_diag = 0;
   double seeds_min = 0, seeds_max = 0;
+  // The paper's cell against the best one, in mean cost: how much higher, and in standard
+  // errors of the difference (sem_cost of both cells). Unset when either cell is missing.
+  std::optional<double> paper_excess;  // paper_mean / best_mean − 1
+  std::optional<double> paper_z;       // (paper_mean − best_mean) / √(sem_best² + sem_paper²)
 };
 
-GridFacts grid_facts(const Heatmap& h) {
+// mean_cost and sem_cost of the cell (x, y) of `cells` (query_cells), if it is there.
+std::optional<std::pair<double, double>> cell_cost(const Table& cells, const Heatmap& h,
+                                                   double x, double y) {
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(cells.columns.begin(), cells.columns.end(), name);
+    return it == cells.columns.end() ? -1 : static_cast<int>(it - cells.columns.begin());
+  };
+  const int cx = column(h.x_label), cy = column(h.y_label), cm = column("mean_cost"),
+            cs = column("sem_cost");
+  if (cx < 0 || cy < 0 || cm < 0 || cs < 0) return std::nullopt;
+  for (const auto& row : cells.rows) {
+    if (!row[cx].is_number() || !row[cy].is_number()) continue;
+    if (std::abs(row[cx].get<double>() - x) > 1e-9 || std::abs(row[cy].get<double>() - y) > 1e-9)
+      continue;
+    if (!row[cm].is_number()) return std::nullopt;
+    return std::pair{row[cm].get<double>(), row[cs].is_number() ? row[cs].get<double>() : 0.0};
+  }
+  return std::nullopt;
+}
+
+GridFacts grid_facts(const Heatmap& h, const Table& cells_table) {
   GridFacts f;
   f.present = true;
   struct Cell {
@@ -355,9 +380,16 @@ GridFacts grid_facts(const Heatmap& h) {
     if (auto v = h.ln_cost[static_cast<size_t>(h.best_y)][static_cast<size_t>(h.best_x)]) {
       f.best_ln = *v;
     }
-    f.best_is_paper =
-        std::abs(h.x_values[static_cast<size_t>(h.best_x)].to_double() + 0.7) < 1e-9 &&
-        std::abs(h.y_values[static_cast<size_t>(h.best_y)].to_double() + 1.0) < 1e-9;
+    const double bx = h.x_values[static_cast<size_t>(h.best_x)].to_double(),
+                 by = h.y_values[static_cast<size_t>(h.best_y)].to_double();
+    f.best_is_paper = std::abs(bx + 0.7) < 1e-9 && std::abs(by + 1.0) < 1e-9;
+    const auto best = cell_cost(cells_table, h, bx, by);
+    const auto paper = cell_cost(cells_table, h, -0.7, -1.0);
+    if (best && paper && best->first > 0) {
+      f.paper_excess = paper->first / best->first - 1;
+      const double se = std::hypot(best->second, paper->second);
+      if (se > 0) f.paper_z = (paper->first - best->first) / se;
+    }
   }
   std::vector<Cell> sorted = cells;
   std::sort(sorted.begin(), sorted.end(), [](const Cell& a, const Cell& b) { return a.ln < b.ln; });
@@ -605,8 +637,9 @@ std::vector<std::string> write_report(const ReportOptions& o) {
     grid_sum = summarize(*grid);
     write_heatmap_figure(*heatmap, file("heatmap.png"));
     write_heatmap_figure(*heatmap, file("heatmap.svg"));
-    write_file(file("cells.csv"), format_table(query_cells(*grid), Format::csv));
-    gf = grid_facts(*heatmap);
+    const Table cells = query_cells(*grid);
+    write_file(file("cells.csv"), format_table(cells, Format::csv));
+    gf = grid_facts(*heatmap, cells);
   }
   std::vector<ValidationRow> vrows;
   if (validation) {
@@ -727,11 +760,20 @@ std::vector<std::string> write_report(const ReportOptions& o) {
   md << "## Paper vs swarmgrid\n\n| | Paper | swarmgrid | |\n|---|---|---|---|\n";
   const std::string missing_grid = "not in these databases";
   if (gf.present) {
+    // A different best cell whose lead over the paper's is within two standard errors (the
+    // rule used for pc below) is a tie within the seed-to-seed noise, and said so.
+    const bool tie = !gf.best_is_paper && gf.paper_z && *gf.paper_z <= 2;
     md << "| Best cell (vl2, vr2) | (−0.7, −1.0) | " << gf.best << ", ln(mean cost) "
        << fixed(gf.best_ln, 3) << "; the paper's cell ranks "
        << (gf.paper_rank > 0 ? std::to_string(gf.paper_rank) + " of " + std::to_string(gf.cells)
-                             : std::string("— (not in the grid)"))
-       << " | " << (gf.best_is_paper ? "agrees" : "differs") << " |\n";
+                             : std::string("— (not in the grid)"));
+    if (!gf.best_is_paper && gf.paper_excess) {
+      md << ", its mean cost " << fixed(*gf.paper_excess * 100, 1) << " % higher";
+      if (gf.paper_z) md << " (" << fixed(*gf.paper_z, 1) << " standard errors of the difference)";
+    }
+    md << " | "
+       << (gf.best_is_paper ? "agrees" : tie ? "agrees within noise (≤ 2 standard errors)" : "differs")
+       << " |\n";
     const bool low_above = gf.low_cells > 0 && gf.low_above * 10 >= gf.low_cells * 9;
     const bool cut = gf.n_above > 0 && gf.n_below > 0 && gf.mean_above < gf.mean_below;
     md << "| Where the cost is low | the region vl2 > vr2, sharp cut-off along vl2 = vr2 | "

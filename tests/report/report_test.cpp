@@ -233,6 +233,48 @@ TEST(Report, CellsCsvEqualsAnSqlAggregate) {
   EXPECT_NE(slurp(out.file("r/report.md")).find("not in these databases"), std::string::npos);
 }
 
+// The best-cell row weighs the paper's cell against the best one with the cells' standard
+// errors: recomputed here with SQL on a grid that holds (−0.7, −1.0) and a neighbour.
+TEST(Report, BestCellRowWeighsThePaperCellByItsStandardError) {
+  TempDir out;
+  const std::string db = out.file("near.db");
+  build_db(db, nlohmann::json::parse(R"({
+    "name": "report-near-best",
+    "scenario": {"groups": 2, "robots_per_group": 3, "arena": 60.0, "duration": 50.0},
+    "axes": [{"field": "controller.vl2", "values": [-0.8, -0.7]},
+             {"field": "controller.vr2", "values": [-1.0]}],
+    "seeds": 3})"));
+  ReportOptions o = quick_options({db}, out.file("r"));
+  o.snapshots = false;
+  write_report(o);
+  Store store = Store::open_existing(db, false);
+  // Per cell: mean and standard error of the mean (sample std / √n), two-pass.
+  const auto stats = sql_rows(store.db(), R"(
+      WITH c AS (SELECT j.vl2 AS x, r.cost AS cost FROM jobs j JOIN results r ON r.job_id = j.id),
+           m AS (SELECT x, AVG(cost) AS mean, COUNT(*) AS n FROM c GROUP BY x)
+      SELECT m.x, m.mean, SQRT(SUM((c.cost - m.mean) * (c.cost - m.mean)) / (m.n - 1) / m.n)
+      FROM c JOIN m ON m.x = c.x GROUP BY m.x ORDER BY m.x)");
+  ASSERT_EQ(stats.size(), 2u);
+  const auto& other = stats[0];  // vl2 = −0.8
+  const auto& paper = stats[1];  // vl2 = −0.7
+  const std::string md = slurp(out.file("r/report.md"));
+  const auto at = md.find("| Best cell (vl2, vr2) | (−0.7, −1.0) | ");
+  ASSERT_NE(at, std::string::npos) << md;
+  const std::string row = md.substr(at, md.find('\n', at) - at);
+  // Chosen so that the neighbour wins by a little: the row must weigh the paper's cell.
+  ASSERT_GT(paper[1], other[1]) << row;
+  EXPECT_NE(row.find("| (-0.8, -1), ln(mean cost) "), std::string::npos) << row;
+  const double excess = (paper[1] / other[1] - 1) * 100;
+  const double z = (paper[1] - other[1]) / std::hypot(other[2], paper[2]);
+  char expected[160];
+  std::snprintf(expected, sizeof expected,
+                "ranks 2 of 2, its mean cost %.1f %% higher (%.1f standard errors of the "
+                "difference)",
+                excess, z);
+  EXPECT_NE(row.find(expected), std::string::npos) << row << "\nexpected: " << expected;
+  EXPECT_NE(row.find(z <= 2 ? "| agrees within noise" : "| differs |"), std::string::npos) << row;
+}
+
 TEST(Report, ValidationCsvEqualsValuesRecomputedFromTheSeries) {
   TempDir out;
   ReportOptions o = quick_options({dbs().validation}, out.file("r"));
