@@ -9,7 +9,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -73,13 +72,7 @@ std::string fixed(double v, int digits) {
 }
 
 std::string utc(double unix_seconds) {
-  if (unix_seconds <= 0) return "—";
-  const auto t = static_cast<std::time_t>(unix_seconds);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", &tm);
-  return buf;
+  return unix_seconds <= 0 ? "—" : utc_text(unix_seconds);
 }
 
 std::string duration_text(double s) {

@@ -221,5 +221,7 @@ std::string check_result(const Spec& spec, const Job& job, const sim::RunResult&
 
 // Seconds since the Unix epoch, with sub-second precision (the store's time unit).
 double unix_now();
+// A store time as "2026-12-13 16:30:47 UTC".
+std::string utc_text(double unix_seconds);
 
 }  // namespace swarmgrid
