@@ -30,20 +30,11 @@ using namespace swarmgrid;
 using bench::free_port;
 using bench::no_op;
 
-Spec bench_spec(int seeds) {
-  std::ostringstream json;
-  json << R"({"name": "dispatch-bench",
-    "scenario": {"groups": 3, "robots_per_group": 4, "arena": 100.0, "duration": 20.0},
-    "axes": [{"field": "controller.vl2", "from": -1.0, "to": 1.0, "step": 0.02}],
-    "seeds": )"
-       << seeds << "}";
-  return parse_spec(nlohmann::json::parse(json.str()));
-}
-
 void BM_Dispatch(benchmark::State& state) {
   const int workers = static_cast<int>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
-  const Spec spec = bench_spec(200);  // 101 cells x 200 seeds = 20,200 jobs
+  // 101 cells x 200 seeds = 20,200 jobs.
+  const Spec spec = bench::no_op_spec("dispatch-bench", 200);
   const auto dir = std::filesystem::temp_directory_path() /
                    ("swarmgrid-dispatch-bench-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);

@@ -112,13 +112,7 @@ int main(int argc, char** argv) {
     if (flag == "--workers") workers = std::stoi(argv[i + 1]);
     if (flag == "--seeds") seeds = std::stoi(argv[i + 1]);
   }
-  std::ostringstream json;
-  json << R"({"name": "load-bench",
-    "scenario": {"groups": 3, "robots_per_group": 4, "arena": 100.0, "duration": 20.0},
-    "axes": [{"field": "controller.vl2", "from": -1.0, "to": 1.0, "step": 0.02}],
-    "seeds": )"
-       << seeds << "}";
-  const Spec spec = parse_spec(nlohmann::json::parse(json.str()));
+  const Spec spec = bench::no_op_spec("load-bench", seeds);
   const auto dir = std::filesystem::temp_directory_path() /
                    ("swarmgrid-load-bench-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);

@@ -2,14 +2,17 @@
 
 // What the service benchmarks share: a loopback port for the coordinator, and a job runner that
 // returns at once a result the coordinator accepts (right seed, steps, group count and
-// sim_version), so that only dispatch is measured.
+// sim_version), so that only dispatch is measured; and the small search both serve.
 
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <sstream>
+#include <string>
 
+#include "common/spec.h"
 #include "proto/messages.h"
 #include "sim/version.h"
 
@@ -41,6 +44,17 @@ inline proto::Result no_op(const proto::Job& job) {
   r.u_groups.assign(groups, 0.2);
   r.pc_groups.assign(groups, 0.3);
   return r;
+}
+
+// The benchmarks' search: 101 cells × `seeds` of a small scenario (never simulated).
+inline Spec no_op_spec(const std::string& name, int seeds) {
+  std::ostringstream json;
+  json << R"({"name": ")" << name << R"(",
+    "scenario": {"groups": 3, "robots_per_group": 4, "arena": 100.0, "duration": 20.0},
+    "axes": [{"field": "controller.vl2", "from": -1.0, "to": 1.0, "step": 0.02}],
+    "seeds": )"
+       << seeds << "}";
+  return parse_spec(nlohmann::json::parse(json.str()));
 }
 
 }  // namespace swarmgrid::bench
