@@ -13,7 +13,7 @@ option(SWARMGRID_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SWARMGRID_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 # Bit-identical trajectories on every x86-64 machine: no fused multiply-add contraction,
-# no fast-math, no -march=native (DESIGN §2, Determinism). -fno-math-errno changes no value:
+# no fast-math, no -march=native (docs/design.md, "Determinism"). -fno-math-errno changes no value:
 # it only lets sqrt skip setting errno.
 add_compile_options(-ffp-contract=off -fno-fast-math -fno-math-errno -Wall -Wextra -Wpedantic -Wshadow
                     -Wconversion -Wno-sign-conversion)
@@ -25,16 +25,28 @@ string(TOUPPER "${CMAKE_BUILD_TYPE}" _build_type_upper)
 set(SWARMGRID_CXX_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_build_type_upper}} -ffp-contract=off -fno-fast-math -fno-math-errno")
 string(STRIP "${SWARMGRID_CXX_FLAGS}" SWARMGRID_CXX_FLAGS)
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Every third-party package is found here, once; each module links the targets it uses
+# (docs/design.md lists which module may use which). Eigen is found by strategy/, its only user.
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(cppzmq REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(Threads REQUIRED)
 
-# Dependencies point one way: cli -> coordinator, worker -> common, proto -> sim (DESIGN §1).
-foreach(dir sim proto common coordinator worker cli)
-  if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+# Bottom layer first; each module only links modules added before it (docs/design.md).
+add_subdirectory(common)
+add_subdirectory(sim)
+add_subdirectory(spec)
+add_subdirectory(proto)
+add_subdirectory(store)
+add_subdirectory(analysis)
+add_subdirectory(render)
+add_subdirectory(report)
+add_subdirectory(coordinator)
+add_subdirectory(worker)
+add_subdirectory(cli)
 
 if(SWARMGRID_BUILD_TESTS)
   find_package(GTest REQUIRED)
@@ -43,9 +55,7 @@ if(SWARMGRID_BUILD_TESTS)
 endif()
 if(SWARMGRID_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  if(EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
-    add_subdirectory(bench)
-  endif()
+  add_subdirectory(bench)
 endif()
 
 include(cmake/packaging.cmake)

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "common/store.h"
+#include "store/store.h"
 
 namespace swarmgrid {
 
@@ -48,8 +48,7 @@ Heatmap build_heatmap(Store& store, const std::string& x_axis, const std::string
 // The lowest and highest ln(mean cost) over the cells with results: the colour scale's ends
 // (never equal: a flat map gets a unit range; no cells gives [0, 1]).
 std::pair<double, double> ln_cost_range(const Heatmap& heatmap);
-// The figure itself is drawn by write_heatmap_figure (common/render.h), PNG or SVG.
-// A coloured (ANSI 256-colour) terminal rendering with a legend.
-std::string heatmap_ansi(const Heatmap& heatmap);
+// The figure is drawn by write_heatmap_figure and the terminal text by heatmap_ansi
+// (render/render.h).
 
 }  // namespace swarmgrid

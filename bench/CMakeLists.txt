@@ -7,6 +7,6 @@ add_executable(dispatch_bench dispatch_bench.cpp)
 target_link_libraries(dispatch_bench PRIVATE swarmgrid_coordinator swarmgrid_worker
                                              benchmark::benchmark)
 set_target_properties(dispatch_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-# 200 concurrent worker connections on one coordinator (issue 5 "Load"): jobs/s, p99, RSS.
+# 200 concurrent worker connections on one coordinator: jobs/s, p99, RSS.
 add_executable(load_bench load_bench.cpp)
 target_link_libraries(load_bench PRIVATE swarmgrid_coordinator)

@@ -17,11 +17,11 @@
 #include <vector>
 
 #include "bench/no_op_job.h"
-#include "common/spec.h"
-#include "common/store.h"
 #include "coordinator/coordinator.h"
 #include "proto/messages.h"
 #include "sim/version.h"
+#include "spec/spec.h"
+#include "store/store.h"
 #include "worker/worker.h"
 
 namespace {

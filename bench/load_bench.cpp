@@ -25,12 +25,12 @@
 #include <vector>
 
 #include "bench/no_op_job.h"
-#include "common/spec.h"
-#include "common/store.h"
 #include "coordinator/coordinator.h"
 #include "proto/messages.h"
 #include "proto/wire.h"
 #include "sim/version.h"
+#include "spec/spec.h"
+#include "store/store.h"
 
 namespace {
 

@@ -12,9 +12,9 @@
 #include <sstream>
 #include <string>
 
-#include "common/spec.h"
 #include "proto/messages.h"
 #include "sim/version.h"
+#include "spec/spec.h"
 
 namespace swarmgrid::bench {
 

@@ -17,7 +17,8 @@ add_executable(swarmgrid
   render_command.cpp
   report_command.cpp
 )
-target_link_libraries(swarmgrid PRIVATE swarmgrid_common swarmgrid_proto swarmgrid_sim CLI11::CLI11
-                                        nlohmann_json::nlohmann_json)
-target_link_libraries(swarmgrid PRIVATE swarmgrid_coordinator swarmgrid_worker)
+target_link_libraries(swarmgrid PRIVATE swarmgrid_coordinator swarmgrid_worker swarmgrid_report
+                                        swarmgrid_render swarmgrid_analysis swarmgrid_store
+                                        swarmgrid_spec swarmgrid_proto swarmgrid_sim
+                                        swarmgrid_common CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(swarmgrid PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

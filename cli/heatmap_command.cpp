@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
+#include "analysis/query.h"
 #include "cli/commands.h"
-#include "common/query.h"
-#include "common/render.h"
+#include "render/render.h"
 
 namespace swarmgrid::cli {
 namespace {

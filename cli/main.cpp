@@ -12,6 +12,7 @@
 #include "cli/commands.h"
 #include "common/version.h"
 #include "proto/messages.h"
+#include "sim/version.h"
 #include "sim/world.h"
 
 namespace {
@@ -20,7 +21,7 @@ std::string version_text() {
   const swarmgrid::BuildInfo& info = swarmgrid::build_info();
   std::ostringstream out;
   out << "swarmgrid " << info.release << '\n'
-      << "sim_version: " << info.sim_version << '\n'
+      << "sim_version: " << swarmgrid::sim::kSimVersion << '\n'
       << "protocol_version: " << swarmgrid::proto::kProtocolVersion << '\n'
       << "compiler: " << info.compiler << '\n'
       << "flags: " << info.cxx_flags;

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "cli/commands.h"
-#include "common/spec.h"
+#include "spec/spec.h"
 
 namespace swarmgrid::cli {
 

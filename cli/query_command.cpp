@@ -5,8 +5,8 @@
 #include <memory>
 #include <string>
 
+#include "analysis/query.h"
 #include "cli/commands.h"
-#include "common/query.h"
 
 namespace swarmgrid::cli {
 namespace {

@@ -19,7 +19,7 @@
 
 #include "cli/commands.h"
 #include "cli/scenario_flags.h"
-#include "common/render.h"
+#include "render/render.h"
 #include "sim/world.h"
 
 namespace swarmgrid::cli {

@@ -8,7 +8,7 @@
 
 #include "cli/commands.h"
 #include "cli/scenario_flags.h"
-#include "common/report.h"
+#include "report/report.h"
 
 namespace swarmgrid::cli {
 namespace {

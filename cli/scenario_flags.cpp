@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "cli/commands.h"
-#include "common/scenario_json.h"
+#include "spec/scenario_json.h"
 
 namespace swarmgrid::cli {
 namespace {

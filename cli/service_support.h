@@ -17,9 +17,9 @@
 
 #include "cli/commands.h"
 #include "coordinator/coordinator.h"
-#include "common/spec.h"
-#include "common/store.h"
 #include "proto/messages.h"
+#include "spec/spec.h"
+#include "store/store.h"
 
 namespace swarmgrid::cli {
 

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "cli/commands.h"
-#include "common/scenario_json.h"
-#include "common/spec.h"
+#include "spec/scenario_json.h"
+#include "spec/spec.h"
 
 namespace swarmgrid::cli {
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "cli/commands.h"
-#include "common/store.h"
+#include "store/store.h"
 
 namespace swarmgrid::cli {
 namespace {

@@ -1,13 +1,6 @@
-# What coordinator, worker and CLI share (DESIGN §1). Add new sources to this list.
+# The bottom layer, depending on nothing: exact decimals, text and time formatting, build info.
 set(SWARMGRID_COMMON_SOURCES
   decimal.cpp
-  presets.cpp
-  query.cpp
-  render.cpp
-  report.cpp
-  scenario_json.cpp
-  spec.cpp
-  store.cpp
   version.cpp
 )
 
@@ -25,13 +18,6 @@ add_custom_target(swarmgrid_release
 
 add_library(swarmgrid_common STATIC ${SWARMGRID_COMMON_SOURCES})
 target_include_directories(swarmgrid_common
-  PUBLIC ${CMAKE_SOURCE_DIR}
+  PUBLIC ${PROJECT_SOURCE_DIR}
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(swarmgrid_common PUBLIC swarmgrid_sim nlohmann_json::nlohmann_json)
 add_dependencies(swarmgrid_common swarmgrid_release)
-
-# The results store and the heatmap (issue 3): SQLite and cairo.
-find_package(SQLite3 REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-target_link_libraries(swarmgrid_common PUBLIC SQLite::SQLite3 PRIVATE PkgConfig::CAIRO)

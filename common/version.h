@@ -5,9 +5,10 @@
 namespace swarmgrid {
 
 // Where a binary came from, recorded with every search and printed by `swarmgrid --version`.
+// The simulator's own version (sim::kSimVersion) is printed beside it; common/ depends on
+// nothing, so it is not a field here.
 struct BuildInfo {
   std::string release;    // `git describe --tags --always --dirty` when the binary was built
-  int sim_version = 0;    // sim::kSimVersion: changes whenever a trajectory could change
   std::string compiler;   // e.g. "GNU 12.2.0"
   std::string cxx_flags;  // the flags that shape results (build type flags, -ffp-contract=off)
 };

@@ -13,9 +13,9 @@
 #include <string>
 #include <zmq.hpp>
 
-#include "common/store.h"
 #include "proto/curve.h"
 #include "proto/messages.h"
+#include "store/store.h"
 
 namespace swarmgrid::coordinator {
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <thread>
 
-#include "common/store.h"
+#include "store/store.h"
 
 namespace swarmgrid::coordinator {
 

@@ -1,6 +1,6 @@
 // Cairo drawings of arena snapshots and of the cost heatmap (see render.h).
 
-#include "common/render.h"
+#include "render/render.h"
 
 #include <cairo-svg.h>
 #include <cairo.h>

@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "common/query.h"
+#include "analysis/query.h"
 #include "sim/world.h"
 
 // As cairo.h declares it; cairo stays a private dependency of swarmgrid_common.
@@ -68,6 +68,9 @@ void write_arena_panels(const std::vector<ArenaFrame>& frames, const std::string
 // diagonal x = y when both axes share a range), as PNG or SVG by extension.
 void write_heatmap_figure(const Heatmap& heatmap, const std::string& path, int width = 900,
                           int height = 760);
+
+// A coloured (ANSI 256-colour) terminal rendering of the heatmap with a legend.
+std::string heatmap_ansi(const Heatmap& heatmap);
 
 // Lowercase extension including the dot (".png"), empty when none.
 std::string file_extension(const std::string& path);

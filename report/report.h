@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "common/store.h"
 #include "sim/scenario.h"
+#include "store/store.h"
 
 namespace swarmgrid {
 

@@ -1,4 +1,4 @@
-# The simulator: Eigen and the standard library only; no I/O, no JSON, no threads.
+# The simulator: the standard library only; no I/O, no JSON, no threads.
 add_library(swarmgrid_sim
   contacts.cpp
   metrics.cpp
@@ -8,4 +8,3 @@ add_library(swarmgrid_sim
   trig.cpp
   world.cpp)
 target_include_directories(swarmgrid_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(swarmgrid_sim PUBLIC Eigen3::Eigen)

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "common/spec.h"
+#include "spec/spec.h"
 
 namespace swarmgrid {
 namespace {

@@ -1,4 +1,4 @@
-#include "common/scenario_json.h"
+#include "spec/scenario_json.h"
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "common/spec.h"
+#include "spec/spec.h"
 
 #include <algorithm>
 #include <cctype>
@@ -9,7 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "common/scenario_json.h"
+#include "spec/scenario_json.h"
 
 namespace swarmgrid {
 namespace {

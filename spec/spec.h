@@ -85,7 +85,7 @@ nlohmann::json spec_to_json(const Spec& spec);
 // accepts these keys and checks that they match.
 nlohmann::json spec_show_json(const Spec& spec);
 
-// Built-in presets (common/presets.cpp).
+// Built-in presets (spec/presets.cpp).
 struct PresetInfo {
   std::string name;
   std::string description;

@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "common/spec.h"
 #include "sim/run.h"
+#include "spec/spec.h"
 
 struct sqlite3;
 
@@ -194,7 +194,7 @@ class Store {
   // Axis columns of the jobs table in spec.fields() order.
   std::vector<std::string> axis_columns() const;
 
-  // The raw connection for read-only queries (common/query.cpp, tests).
+  // The raw connection for read-only queries (analysis/query.cpp, tests).
   sqlite3* db() const { return db_; }
 
  private:

@@ -6,15 +6,18 @@
 
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
 
 #include "proto/messages.h"
-#include "worker/worker.h"
 
 namespace swarmgrid::worker {
+
+// Runs one job on a pool thread. Throws (any std::exception) to report an ERROR.
+using Runner = std::function<proto::Result(const proto::Job&)>;
 
 class Pool {
  public:

@@ -13,10 +13,10 @@
 #include <stdexcept>
 #include <thread>
 
-#include "common/scenario_json.h"
 #include "proto/wire.h"
 #include "sim/run.h"
 #include "sim/version.h"
+#include "spec/scenario_json.h"
 #include "worker/pool.h"
 
 namespace swarmgrid::worker {

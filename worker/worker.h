@@ -18,6 +18,7 @@
 
 #include "proto/curve.h"
 #include "proto/messages.h"
+#include "worker/pool.h"
 
 namespace swarmgrid::worker {
 
@@ -49,9 +50,6 @@ struct Options {
   std::string job_log;       // append "job seed" for each simulation run (counts executions)
   bool verbose = false;      // one log line per job
 };
-
-// Runs one job on a pool thread. Throws (any std::exception) to report an ERROR.
-using Runner = std::function<proto::Result(const proto::Job&)>;
 
 // The real runner: the job's scenario through scenario_from_json, then sim::run with the job's
 // seed and series_every, exactly what `swarmgrid simulate` does, so results are bit-identical.

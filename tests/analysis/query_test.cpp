@@ -1,5 +1,5 @@
-#include "common/query.h"
-#include "common/render.h"
+#include "analysis/query.h"
+#include "render/render.h"
 
 #include <cairo.h>
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <map>
 #include <string>
 
-#include "tests/common/test_util.h"
+#include "test_util.h"
 
 namespace swarmgrid {
 namespace {

@@ -1,10 +1,10 @@
-# A second build tree of just the libFuzzer targets (issue 5 "Hostile input"): clang with
+# A second build tree of just the libFuzzer targets: clang with
 # -fsanitize=fuzzer,address,undefined over the production decoder and parsers. Configure it
 # on its own, never from the main tree:
 #   cmake -S tests/fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
 #   cmake --build build-fuzz -j2
 #   build-fuzz/fuzz_wire_decode tests/fuzz/corpus/wire_decode -max_total_time=60
-# tests/faults runs that for a bounded time as the ctest test fuzz_bounded (label faults).
+# tests/system/faults runs that for a bounded time as the ctest test fuzz_bounded (label faults).
 cmake_minimum_required(VERSION 3.25)
 project(swarmgrid_fuzz LANGUAGES CXX)
 
@@ -27,9 +27,9 @@ add_library(fuzz_under_test STATIC
   ${SWARMGRID_ROOT}/proto/codec.cpp
   ${SWARMGRID_ROOT}/proto/wire.cpp
   ${SWARMGRID_ROOT}/common/decimal.cpp
-  ${SWARMGRID_ROOT}/common/presets.cpp
-  ${SWARMGRID_ROOT}/common/scenario_json.cpp
-  ${SWARMGRID_ROOT}/common/spec.cpp
+  ${SWARMGRID_ROOT}/spec/presets.cpp
+  ${SWARMGRID_ROOT}/spec/scenario_json.cpp
+  ${SWARMGRID_ROOT}/spec/spec.cpp
   ${SWARMGRID_ROOT}/sim/scenario.cpp)
 target_include_directories(fuzz_under_test PUBLIC ${SWARMGRID_ROOT})
 target_compile_options(fuzz_under_test PUBLIC ${FUZZ_FLAGS})

@@ -1,4 +1,4 @@
-// libFuzzer target: the production spec parser (common/spec.cpp) on arbitrary JSON text. The
+// libFuzzer target: the production spec parser (spec/spec.cpp) on arbitrary JSON text. The
 // parser may only throw std::invalid_argument; an accepted spec must round-trip through
 // spec_to_json, and its first and last jobs must be computable.
 
@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "common/spec.h"
+#include "spec/spec.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const nlohmann::json json = nlohmann::json::parse(data, data + size, nullptr, false);

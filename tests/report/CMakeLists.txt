@@ -1,11 +1,8 @@
-# `swarmgrid report` and `swarmgrid render` (issue 4): the library on databases built in the
-# test, and the commands as real processes. Nothing binary is committed: every database and
-# image is made in a temp directory.
-find_package(SQLite3 REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-
+# `swarmgrid report` and `swarmgrid render`: the library on databases built in the test, and the
+# commands as real processes. Nothing binary is committed: every database and image is made in a
+# temp directory.
 add_executable(report_test report_test.cpp)
-target_link_libraries(report_test PRIVATE swarmgrid_common swarmgrid_test_support SQLite::SQLite3
+target_link_libraries(report_test PRIVATE swarmgrid_report swarmgrid_render swarmgrid_analysis
+                                          swarmgrid_store swarmgrid_test_support SQLite::SQLite3
                                           PkgConfig::CAIRO GTest::gtest_main)
 gtest_discover_tests(report_test PROPERTIES LABELS report)

@@ -18,10 +18,10 @@
 #include <tuple>
 #include <vector>
 
-#include "common/query.h"
-#include "common/render.h"
-#include "common/report.h"
+#include "analysis/query.h"
 #include "process.h"
+#include "render/render.h"
+#include "report/report.h"
 #include "sim/epuck.h"
 #include "sim/world.h"
 
@@ -32,7 +32,9 @@ namespace fs = std::filesystem;
 
 using test::TempDir;
 
-std::string slurp(const std::string& path) { return test::read_file(path); }
+std::string slurp(const std::string& path) {
+  return test::read_file(path);
+}
 
 // Runs every job of `spec` into a fresh store at `path`, as a worker would.
 void build_db(const std::string& path, const nlohmann::json& spec_json) {

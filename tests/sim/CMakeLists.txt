@@ -1,4 +1,4 @@
-# Simulator tests (issue 2). Every test carries the ctest label `sim`: `ctest -L sim`.
+# Simulator tests. Every test carries the ctest label `sim`: `ctest -L sim`.
 find_package(Threads REQUIRED)
 
 set(SWARMGRID_SIM_TESTS

@@ -14,7 +14,7 @@
 #include "sim/metrics.h"
 #include "sim/rng.h"
 #include "sim/world.h"
-#include "test_util.h"
+#include "world_fixtures.h"
 
 namespace {
 

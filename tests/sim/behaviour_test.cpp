@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "sim/run.h"
-#include "test_util.h"
+#include "world_fixtures.h"
 
 namespace {
 

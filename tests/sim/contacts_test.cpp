@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "sim/world.h"
-#include "test_util.h"
+#include "world_fixtures.h"
 
 namespace {
 

@@ -12,7 +12,7 @@
 #include "sim/run.h"
 #include "sim/version.h"
 #include "sim/world.h"
-#include "test_util.h"
+#include "world_fixtures.h"
 
 namespace {
 

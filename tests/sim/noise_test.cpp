@@ -11,7 +11,7 @@
 
 #include "sim/rng.h"
 #include "sim/world.h"
-#include "test_util.h"
+#include "world_fixtures.h"
 
 namespace {
 

@@ -22,7 +22,7 @@
 
 #include "sim/epuck.h"
 #include "sim/world.h"
-#include "test_util.h"
+#include "world_fixtures.h"
 
 namespace {
 

@@ -6,9 +6,9 @@
 
 #include <string>
 
-#include "common/spec.h"
 #include "sim/run.h"
 #include "sim/version.h"
+#include "spec/spec.h"
 
 namespace swarmgrid {
 namespace {
@@ -26,8 +26,8 @@ const Published kPublished[] = {
      0x1.25ea3c1bad690p+7, 0x1.419c5d8e7762fp+8, 1.0},
     {"paper-grid", "controller.vl2=-1;controller.vr2=0;seed=1", 0x1.df4a466e53a20p+37,
      0x1.cca96ac012e92p+9, 0x1.7cedb84505af6p+13, 0x1.a740da740da74p-2},
-    {"paper-validation", "groups=5;robots_per_group=30;bollards=true;seed=1",
-     0x1.45dd06cb95fd7p+36, 0x1.f0db9b6d57501p+7, 0x1.7def1bdf55138p+9, 1.0},
+    {"paper-validation", "groups=5;robots_per_group=30;bollards=true;seed=1", 0x1.45dd06cb95fd7p+36,
+     0x1.f0db9b6d57501p+7, 0x1.7def1bdf55138p+9, 1.0},
 };
 
 TEST(PublishedResults, PaperJobsReproduceBitForBit) {

@@ -1,4 +1,4 @@
-#include "common/scenario_json.h"
+#include "spec/scenario_json.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "common/spec.h"
+#include "spec/spec.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "common/scenario_json.h"
+#include "spec/scenario_json.h"
 
 namespace swarmgrid {
 namespace {

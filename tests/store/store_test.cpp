@@ -1,4 +1,4 @@
-#include "common/store.h"
+#include "store/store.h"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "tests/common/test_util.h"
+#include "test_util.h"
 
 namespace swarmgrid {
 namespace {

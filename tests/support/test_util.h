@@ -4,10 +4,10 @@
 #include <string>
 #include <vector>
 
-#include "common/spec.h"
-#include "common/store.h"
 #include "process.h"  // TempDir, from tests/support
 #include "sim/run.h"
+#include "spec/spec.h"
+#include "store/store.h"
 
 namespace swarmgrid::test {
 

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "common/scenario_json.h"
 #include "process.h"
 #include "proto/messages.h"
 #include "sim/version.h"
+#include "spec/scenario_json.h"
 
 namespace swarmgrid {
 namespace {

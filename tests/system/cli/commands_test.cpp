@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "common/query.h"
+#include "analysis/query.h"
 #include "process.h"
-#include "tests/common/test_util.h"
+#include "test_util.h"
 
 namespace swarmgrid {
 namespace {

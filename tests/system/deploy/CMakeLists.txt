@@ -1,4 +1,4 @@
-# Deployment (issue 6): the .deb, the systemd units, the Slurm scripts and the Kubernetes
+# Deployment: the .deb, the systemd units, the Slurm scripts and the Kubernetes
 # manifests. All labelled `deploy`:  ctest --test-dir BUILD -L deploy
 find_program(SWARMGRID_BASH bash REQUIRED)
 find_program(SWARMGRID_PYTHON3 python3)
@@ -20,7 +20,7 @@ add_test(NAME deploy_slurm
                  $<TARGET_FILE:swarmgrid>)
 set_tests_properties(deploy_slurm PROPERTIES LABELS deploy TIMEOUT 60)
 # swarmgrid.sbatch for real (fake srun/scontrol, CURVE keys). Reported as skipped (77), never
-# as passed, while this build has no `swarmgrid keygen` (issue 5).
+# as passed, while this build has no `swarmgrid keygen`.
 add_test(NAME deploy_slurm_curve
          COMMAND ${SWARMGRID_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh ${CMAKE_SOURCE_DIR}
                  $<TARGET_FILE:swarmgrid> curve)

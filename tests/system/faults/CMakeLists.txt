@@ -1,7 +1,6 @@
-# Reliability (issue 5): process faults, storage faults, the CLI's error table, and a bounded
+# Reliability: process faults, storage faults, the CLI's error table, and a bounded
 # libFuzzer run of tests/fuzz in a second build tree. All labelled `faults`:
 #   ctest --test-dir BUILD -L faults
-find_package(SQLite3 REQUIRED)
 
 # 1. A search of 300 jobs under SIGKILL/SIGSTOP of workers and SIGKILL of the coordinator,
 # compared bit for bit with an undisturbed run. Three schedules.

@@ -1,7 +1,6 @@
-# Authentication (CURVE) and hostile peers against a live coordinator (issue 5), label faults.
-find_package(cppzmq REQUIRED)
+# Authentication (CURVE) and hostile peers against a live coordinator, label faults.
 
 add_executable(security_test security_test.cpp hostile_test.cpp)
-target_link_libraries(security_test PRIVATE swarmgrid_common swarmgrid_proto swarmgrid_test_support
+target_link_libraries(security_test PRIVATE swarmgrid_proto swarmgrid_test_support
                                             cppzmq GTest::gtest_main)
 gtest_discover_tests(security_test PROPERTIES LABELS faults TIMEOUT 300)

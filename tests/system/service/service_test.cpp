@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "common/spec.h"
-#include "common/store.h"
 #include "process.h"
+#include "spec/spec.h"
 #include "sql.h"
+#include "store/store.h"
 
 namespace swarmgrid::test {
 namespace {

@@ -1,0 +1,5 @@
+# Pure functions over stored rows: cell statistics, the heatmap grid, validation statistics.
+add_library(swarmgrid_analysis STATIC query.cpp)
+target_include_directories(swarmgrid_analysis PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarmgrid_analysis PUBLIC swarmgrid_store swarmgrid_spec
+                                         PRIVATE swarmgrid_common SQLite::SQLite3)
