@@ -4,8 +4,6 @@
 #include <cmath>
 #include <numeric>
 
-#include "sim/world.h"
-
 namespace swarmgrid::sim {
 
 // Movement bounds get a relative slack so that rounding can never make a bound too small.

@@ -4,15 +4,9 @@
 #include <span>
 #include <vector>
 
+#include "sim/types.h"
+
 namespace swarmgrid::sim {
-
-struct Counters;
-
-// A fixed disc (bollard) or a robot seen by the sensor.
-struct Disc {
-  double x = 0, y = 0, radius = 0;
-  int group = 0;
-};
 
 // Positional contact resolution (DESIGN §2): two overlapping robots are pushed apart along the
 // line between their centres by exactly the overlap, half each (equal masses); against a fixed

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "sim/epuck.h"
 #include "sim/trig.h"
-#include "sim/world.h"
 
 namespace swarmgrid::sim {
 namespace {

@@ -4,11 +4,9 @@
 #include <span>
 #include <vector>
 
-#include "sim/contacts.h"
+#include "sim/types.h"
 
 namespace swarmgrid::sim {
-
-struct Counters;
 
 // The e-puck line-of-sight sensor (DESIGN §2): the camera sits on the front edge of the body;
 // the two central pixels (29, right of the heading, and 30, left) each keep the nearest disc

@@ -9,6 +9,7 @@
 #include "sim/rng.h"
 #include "sim/scenario.h"
 #include "sim/sensor.h"
+#include "sim/types.h"
 
 namespace swarmgrid::sim {
 
@@ -24,14 +25,6 @@ enum class Engine { fast, oracle };
 
 struct Pose {
   double x = 0, y = 0, theta = 0;
-};
-
-// How often the fast paths took their slow branches; tests use them to prove a path ran.
-struct Counters {
-  uint64_t pair_list_rebuilds = 0;
-  uint64_t contact_fallbacks = 0;  // sub-steps redone all-pairs: a bound let an unlisted pair touch
-  uint64_t pair_list_overflows = 0;
-  uint64_t sensor_exact_tests = 0;  // discs that passed the angular prefilter
 };
 
 // The simulated world: robots as structure-of-arrays, bollards, RNG streams and the scratch
