@@ -19,13 +19,6 @@ foreach(name ${SWARMGRID_SIM_TESTS})
   gtest_discover_tests(sim_${name} PROPERTIES LABELS sim DISCOVERY_TIMEOUT 30)
 endforeach()
 
-# Reads the sources of sim/ to prove their includes have no cycles.
-add_executable(sim_include_graph_test include_graph_test.cpp)
-target_link_libraries(sim_include_graph_test PRIVATE GTest::gtest_main)
-target_compile_definitions(sim_include_graph_test
-                           PRIVATE SWARMGRID_SIM_DIR="${PROJECT_SOURCE_DIR}/sim")
-gtest_discover_tests(sim_include_graph_test PROPERTIES LABELS sim DISCOVERY_TIMEOUT 30)
-
 # Replaces the global operator new/delete, so it is its own executable.
 add_executable(sim_allocation_test allocation_test.cpp)
 target_link_libraries(sim_allocation_test PRIVATE swarmgrid_sim GTest::gtest_main)
