@@ -32,6 +32,11 @@ int run_coordinator(CoordinatorFlags& f) {
   const bool curve = !f.curve_secret.empty();
   const std::string malformed = proto::endpoint_problem(f.options.bind, proto::EndpointUse::bind);
   if (!malformed.empty()) throw InputError(malformed);
+  if (f.options.bind.rfind("inproc://", 0) == 0) {
+    throw InputError("a coordinator cannot serve " + f.options.bind +
+                     ": inproc:// reaches only threads of the same process (`swarmgrid run` "
+                     "uses it); bind ipc://PATH or tcp://HOST:PORT.");
+  }
   const std::string refusal =
       coordinator::plaintext_bind_refusal(f.options.bind, curve, f.insecure);
   if (!refusal.empty()) throw InputError(refusal);
@@ -51,7 +56,8 @@ int run_coordinator(CoordinatorFlags& f) {
   zmq::socket_t router = coordinator::listen(context, f.options.bind, keys ? &*keys : nullptr);
   Store store = open_search(f.search.db, spec, "swarmgrid coordinator", std::cerr);
   install_stop_signals();
-  std::cerr << "coordinator: listening on " << f.options.bind
+  // The bound endpoint, with the port libzmq chose when the bind asked for any (`*`).
+  std::cerr << "coordinator: listening on " << coordinator::bound_endpoint(router)
             << (curve ? " with CURVE, " + std::to_string(allowed.size()) + " allowed key(s)"
                       : std::string())
             << std::endl;
@@ -73,7 +79,8 @@ Command add_coordinator_command(CLI::App& app) {
       "a signal (resumable).");
   add_search_flags(sub, f->search);
   sub->add_option("--bind", f->options.bind,
-                  "Endpoint workers connect to: tcp://HOST:PORT or ipc://PATH")
+                  "Endpoint workers connect to: tcp://HOST:PORT (HOST an address, localhost, "
+                  "[IPv6] or *; PORT or * for any free one) or ipc://PATH")
       ->type_name("ENDPOINT")
       ->capture_default_str();
   sub->add_option("--curve-secret", f->curve_secret,

@@ -17,10 +17,22 @@ struct WorkerFlags {
   worker::Options options;
   std::string patience = "10m";
   std::string curve_secret, coordinator_key;
+  CLI::Option* name_option = nullptr;
 };
 
 int run_worker(WorkerFlags& f) {
   f.options.patience = parse_duration(f.patience, "--patience");
+  if (f.options.patience.count() <= 0) {
+    throw InputError("--patience must be longer than 0, e.g. 500ms or 30s.");
+  }
+  if (f.name_option->count() > 0 && f.options.name.empty()) {
+    throw InputError("--name must not be empty: it is the worker's identity in the results.");
+  }
+  if (f.options.endpoint.rfind("inproc://", 0) == 0) {
+    throw InputError("a worker cannot connect to " + f.options.endpoint +
+                     ": inproc:// reaches only threads of the same process; connect to the "
+                     "coordinator's ipc://PATH or tcp://HOST:PORT.");
+  }
   check_threads(f.options.threads);
   if (f.options.heartbeat_ms <= 0) throw InputError("--heartbeat-ms must be positive.");
   const std::string malformed =
@@ -40,7 +52,10 @@ int run_worker(WorkerFlags& f) {
   zmq::context_t context(1);
   const int code = worker::run(f.options, context, stop_requests(), std::cerr);
   if (stop_requests().load() >= 2) {
-    // Handed back: the abandoned simulation threads need not finish.
+    // Handed back: the abandoned simulation threads need not finish. But the BYE saying so
+    // must leave first: closing the context waits for it (the socket's linger, 1 s at most);
+    // _Exit alone would drop it, and the coordinator would count the jobs as failed attempts.
+    context.close();
     std::cerr.flush();
     std::_Exit(code);
   }
@@ -69,8 +84,12 @@ Command add_worker_command(CLI::App& app) {
                   "How long to keep retrying without a coordinator (e.g. 30s, 10m, 2h)")
       ->type_name("DURATION")
       ->capture_default_str();
-  sub->add_option("--name", f->options.name, "Name in the coordinator's log (default host/pid)")
-      ->type_name("NAME");
+  f->name_option =
+      sub->add_option("--name", f->options.name,
+                      "The worker's identity: in the coordinator's log, the workers table, "
+                      "results.worker and jobs.lease_holder; unique among live workers "
+                      "(default host/pid)")
+          ->type_name("NAME");
   sub->add_option("--curve-secret", f->curve_secret,
                   "This worker's CURVE secret key file (swarmgrid keygen)")
       ->type_name("FILE");

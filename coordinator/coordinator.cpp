@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "coordinator/progress.h"
+#include "coordinator/result_check.h"
 #include "coordinator/writer.h"
 #include "proto/endpoint.h"
 #include "proto/wire.h"
@@ -34,6 +35,9 @@ constexpr std::chrono::seconds kWorkersSeenEvery{5};
 // kind at once, then at most one per interval with how many were not logged, so that a hostile
 // or broken peer cannot flood the log.
 constexpr std::chrono::seconds kPeerLogEvery{5};
+// A worker is told (ERROR) why a message or result of its was refused at most this often; the
+// refusals in between are counted in the next ERROR it gets.
+constexpr std::chrono::seconds kTellEvery{1};
 
 struct RateLimited {
   Clock::time_point window_end{};
@@ -44,17 +48,20 @@ struct RateLimited {
 struct Slot {
   JobState state = JobState::pending;
   int attempts = 0;
-  uint64_t token = 0;  // the live lease, when leased
+  int64_t token = 0;   // the live lease, when leased
   std::string holder;  // identity of the worker holding it, when leased
 };
 
 struct Worker {
   std::string identity;  // ROUTER routing id
   std::string name, host;
+  std::string instance;  // READY's instance: the same worker process across connections
   int threads = 0;
   int credit = 0;
   Clock::time_point last_seen;
   std::vector<int64_t> leases;
+  Clock::time_point told_at{};  // last ERROR sent to it
+  int64_t untold = 0;           // refusals since then that it was not told about
 };
 
 class Scheduler {
@@ -81,7 +88,7 @@ class Scheduler {
       slots_[static_cast<size_t>(id)].attempts = store.job_row(id).attempts;
       pending_.push_back(id);
     }
-    next_token_ = rng_();
+    next_token_ = static_cast<int64_t>(rng_() >> 12);  // [0, 2^52): far from the 2^53 cap
 
     writer_.emplace(std::move(store));
   }
@@ -124,6 +131,10 @@ class Scheduler {
   void attempt_failed(int64_t job, const std::string& error);
   void lose_worker(const std::string& identity, const std::string& why);
   void refuse(const std::string& identity, const std::string& reason, const std::string& who);
+  // Sends the worker an ERROR saying what was refused, at most once per kTellEvery.
+  void tell(Worker& worker, const std::optional<proto::Lease>& lease, const std::string& error);
+  // Empty when a READY may register, else the sentence of its REFUSE.
+  std::string ready_problem(const std::string& identity, const proto::Ready& ready);
   void dispatch();
   void heartbeat(Clock::time_point now);
   void send_done();
@@ -139,9 +150,9 @@ class Scheduler {
   std::optional<Writer> writer_;
   Progress progress_;
   std::mt19937_64 rng_;
-  uint64_t next_token_ = 0;
+  int64_t next_token_ = 0;
   Summary summary_;
-  int64_t done_at_open_ = 0;  // results the file held before this run
+  int64_t done_at_open_ = 0;                      // results the file held before this run
   std::vector<std::string> unreachable_;          // workers found gone while sending
   std::set<std::string> refused_;                 // identities already refused
   std::map<std::string, RateLimited> peer_logs_;  // by kind of line
@@ -237,14 +248,55 @@ void Scheduler::refuse(const std::string& identity, const std::string& reason,
   proto::send(socket_, proto::Refuse{reason}, identity);
 }
 
+void Scheduler::tell(Worker& worker, const std::optional<proto::Lease>& lease,
+                     const std::string& error) {
+  const auto now = Clock::now();
+  if (now - worker.told_at < kTellEvery) {
+    ++worker.untold;
+    return;
+  }
+  std::string text = error;
+  if (worker.untold > 0) {
+    text += " (and " + std::to_string(worker.untold) + " more refusal(s) since the last ERROR)";
+  }
+  worker.told_at = now;
+  worker.untold = 0;
+  if (proto::send(socket_, proto::Error{lease, text}, worker.identity) ==
+      proto::SendStatus::unreachable) {
+    unreachable_.push_back(worker.identity);
+  }
+}
+
+std::string Scheduler::ready_problem(const std::string& identity, const proto::Ready& ready) {
+  if (ready.sim_version != sim::kSimVersion) {
+    return "the worker's simulator version " + std::to_string(ready.sim_version) +
+           " differs from this search's sim_version " + std::to_string(sim::kSimVersion) +
+           "; run a worker built from the same release as the coordinator";
+  }
+  // The name is the worker's identity in the store (workers, results.worker, leases).
+  if (ready.worker.empty()) {
+    return "the worker sent an empty name; a worker needs a name (--name), its identity in the "
+           "results";
+  }
+  for (char c : ready.worker) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      return "the worker name holds a control character; give it a printable --name";
+    }
+  }
+  for (const auto& [other_identity, other] : workers_) {
+    if (other_identity == identity || other.name != ready.worker) continue;
+    if (!ready.instance.empty() && ready.instance == other.instance) continue;  // reconnecting
+    return "a worker named " + ready.worker + " is already connected (from host " + other.host +
+           "); give every worker its own --name";
+  }
+  return {};
+}
+
 void Scheduler::on_ready(const std::string& identity, const proto::Ready& ready) {
   const std::string who = ready.worker + " (" + ready.host + ")";
-  if (ready.sim_version != sim::kSimVersion) {
-    refuse(identity,
-           "the worker's simulator version " + std::to_string(ready.sim_version) +
-               " differs from this search's sim_version " + std::to_string(sim::kSimVersion) +
-               "; run a worker built from the same release as the coordinator",
-           who);
+  const std::string problem = ready_problem(identity, ready);
+  if (!problem.empty()) {
+    refuse(identity, problem, who);
     return;
   }
   const bool again = workers_.count(identity) > 0;
@@ -263,15 +315,36 @@ void Scheduler::on_ready(const std::string& identity, const proto::Ready& ready)
   w.identity = identity;
   w.name = ready.worker;
   w.host = ready.host;
+  w.instance = ready.instance;
   w.threads = ready.threads;
   w.last_seen = Clock::now();
+  // The same worker process on a new connection (it lost the old one before we noticed): its
+  // jobs are still running there, so their leases move to the new connection.
+  std::string moved_from;
+  if (!ready.instance.empty()) {
+    for (auto& [other_identity, other] : workers_) {
+      if (other_identity != identity && other.name == ready.worker &&
+          other.instance == ready.instance) {
+        moved_from = other_identity;
+        break;
+      }
+    }
+  }
+  if (!moved_from.empty()) {
+    Worker& old = workers_[moved_from];
+    for (int64_t job : old.leases) slots_[static_cast<size_t>(job)].holder = identity;
+    w.leases = std::move(old.leases);
+    workers_.erase(moved_from);
+    say("coordinator: worker " + who + " registered again on a new connection, keeping " +
+        std::to_string(w.leases.size()) + " job(s)");
+  }
   workers_[identity] = w;
   ++summary_.workers_seen;
   writer_->worker(
       WorkerSeen{w.name, w.host, w.threads, ready.sim_version, proto::kProtocolVersion, 0});
   proto::send(socket_, proto::Welcome{spec_.name, options_.heartbeat_ms}, identity);
   // A flood of registrations (many connections, or READY repeated on one) is not a flood of lines.
-  if (!again) {
+  if (!again && moved_from.empty()) {
     say_limited("joined",
                 "coordinator: worker " + who + " joined with " + std::to_string(w.threads) +
                     (w.threads == 1 ? " thread; " : " threads; ") +
@@ -305,10 +378,15 @@ void Scheduler::on_result(Worker& worker, const proto::Result& r) {
   record.worker = worker.name;
   record.worker_host = worker.host;
   release_lease(worker, job);
-  const std::string invalid = check_result(spec_, jobs_[static_cast<size_t>(job)], record.run);
+  // Checked at the door: the store only ever sees results the simulator could have produced.
+  const std::string invalid = check_result(spec_, jobs_[static_cast<size_t>(job)], r);
   if (!invalid.empty()) {
     ++summary_.invalid;
-    attempt_failed(job, "worker " + worker.name + " returned an invalid result: " + invalid);
+    const std::string error = "worker " + worker.name + " returned an invalid result: " + invalid;
+    say_limited("invalid",
+                "coordinator: refused the result for job " + std::to_string(job) + ": " + error);
+    tell(worker, r.lease, "the result for job " + std::to_string(job) + " was refused: " + invalid);
+    attempt_failed(job, error);
     return;
   }
   slots_[static_cast<size_t>(job)].state = JobState::done;
@@ -318,12 +396,21 @@ void Scheduler::on_result(Worker& worker, const proto::Result& r) {
 }
 
 void Scheduler::on_error(Worker& worker, const proto::Error& e) {
-  if (!live(worker, e.lease)) {
-    drop_late(worker.name, e.lease, "error report");
+  if (!e.lease) {
+    ++summary_.malformed;
+    say_limited("malformed",
+                "coordinator: ignored a malformed message: ERROR lacks the field "
+                "'lease' (from worker " +
+                    worker.name + ")");
+    tell(worker, std::nullopt, "ERROR lacks the field 'lease'");
     return;
   }
-  release_lease(worker, e.lease.job);
-  attempt_failed(e.lease.job, e.error);
+  if (!live(worker, *e.lease)) {
+    drop_late(worker.name, *e.lease, "error report");
+    return;
+  }
+  release_lease(worker, e.lease->job);
+  attempt_failed(e.lease->job, e.error);
 }
 
 void Scheduler::on_bye(Worker& worker, const proto::Bye& bye) {
@@ -356,12 +443,18 @@ void Scheduler::handle(const proto::Envelope& envelope) {
              "the worker speaks protocol version " + std::to_string(e.peer_protocol()) +
                  " and this coordinator speaks protocol version " +
                  std::to_string(proto::kProtocolVersion) +
-                 "; run a worker built from the same release as the coordinator",
+                 "; run a worker built from the same release as the coordinator (the versions "
+                 "are in docs/protocol.md)",
              "of protocol " + std::to_string(e.peer_protocol()));
     } else {
       ++summary_.malformed;
-      say_limited("malformed",
-                  std::string("coordinator: ignored a malformed message: ") + e.what());
+      auto it = workers_.find(identity);
+      say_limited(
+          "malformed",
+          std::string("coordinator: ignored a malformed message: ") + e.what() +
+              (it == workers_.end() ? std::string() : " (from worker " + it->second.name + ")"));
+      // A registered worker learns what was wrong; strangers learn nothing.
+      if (it != workers_.end()) tell(it->second, std::nullopt, e.what());
     }
     return;
   }
@@ -374,8 +467,8 @@ void Scheduler::handle(const proto::Envelope& envelope) {
     // Declared dead, or registered with a coordinator that has since restarted.
     if (const auto* r = std::get_if<proto::Result>(&message)) {
       drop_late("an unregistered worker", r->lease, "result");
-    } else if (const auto* e = std::get_if<proto::Error>(&message)) {
-      drop_late("an unregistered worker", e->lease, "error report");
+    } else if (const auto* e = std::get_if<proto::Error>(&message); e && e->lease) {
+      drop_late("an unregistered worker", *e->lease, "error report");
     }
     if (!std::holds_alternative<proto::Bye>(message)) {
       proto::send(socket_, proto::Reconnect{"this coordinator does not know the worker"}, identity);
@@ -393,8 +486,16 @@ void Scheduler::handle(const proto::Envelope& envelope) {
     on_error(worker, *error);
   } else if (const auto* bye = std::get_if<proto::Bye>(&message)) {
     on_bye(worker, *bye);
+  } else if (!std::holds_alternative<proto::Heartbeat>(message)) {
+    // WELCOME, REFUSE, JOB, RECONNECT, DONE: messages only a coordinator sends.
+    ++summary_.malformed;
+    const std::string what = std::string(proto::type_name(message)) +
+                             " is a message of the coordinator, not of a worker";
+    say_limited("malformed", "coordinator: ignored a malformed message: " + what +
+                                 " (from worker " + worker.name + ")");
+    tell(worker, std::nullopt, what);
   }
-  // HEARTBEAT: last_seen is all it changes. Coordinator-bound types only; others are ignored.
+  // HEARTBEAT: last_seen is all it changes.
 }
 
 void Scheduler::dispatch() {
@@ -409,7 +510,8 @@ void Scheduler::dispatch() {
       }
       const Job& j = jobs_[static_cast<size_t>(job)];
       proto::Job message;
-      message.lease = proto::Lease{job, ++next_token_};
+      if (++next_token_ > proto::kMaxExactInteger) next_token_ = 1;
+      message.lease = proto::Lease{job, next_token_};
       message.seed = j.seed;
       message.scenario = job_scenario_json(spec_, j.values);
       message.series_every = spec_.series_every;
@@ -532,16 +634,15 @@ Summary Scheduler::run(const std::atomic<int>& stop_requests) {
   }
 
   std::ostringstream line;
-  const char* ending = interrupted                       ? " interrupted"
+  const char* ending = interrupted                        ? " interrupted"
                        : summary_.exit_code == kExitError ? " stopped"
                                                           : " finished";
-  line << "coordinator: search " << spec_.name << ending
-       << ": " << summary_.done << "/" << summary_.total << " done, " << summary_.failed
-       << " failed; this run dispatched " << summary_.dispatched << " job(s), accepted "
-       << summary_.results << " result(s), dropped " << summary_.late_dropped
-       << " late or duplicate result(s), refused " << summary_.workers_refused
-       << " worker(s), lost " << summary_.workers_lost << " worker(s), in "
-       << Progress::duration_text(summary_.seconds);
+  line << "coordinator: search " << spec_.name << ending << ": " << summary_.done << "/"
+       << summary_.total << " done, " << summary_.failed << " failed; this run dispatched "
+       << summary_.dispatched << " job(s), accepted " << summary_.results << " result(s), dropped "
+       << summary_.late_dropped << " late or duplicate result(s), refused "
+       << summary_.workers_refused << " worker(s), lost " << summary_.workers_lost
+       << " worker(s), in " << Progress::duration_text(summary_.seconds);
   log_ << line.str() << std::endl;
   if (summary_.failed > 0 && !interrupted) {
     log_ << "coordinator: " << summary_.failed
@@ -579,12 +680,18 @@ zmq::socket_t listen(zmq::context_t& context, const std::string& endpoint,
   socket.set(zmq::sockopt::linger, 0);
   // libzmq drops a peer that sends a message larger than any the protocol allows.
   socket.set(zmq::sockopt::maxmsgsize, static_cast<int64_t>(2 * proto::kMaxBodyBytes));
+  // libzmq binds IPv6 addresses only with ZMQ_IPV6 on.
+  if (proto::ipv6_endpoint(endpoint)) socket.set(zmq::sockopt::ipv6, 1);
   try {
-    socket.bind(endpoint);
+    socket.bind(proto::bindable_endpoint(endpoint));
   } catch (const zmq::error_t& e) {
     throw std::invalid_argument("cannot listen on " + endpoint + ": " + e.what() + ".");
   }
   return socket;
+}
+
+std::string bound_endpoint(zmq::socket_t& socket) {
+  return socket.get(zmq::sockopt::last_endpoint);
 }
 
 Summary run(Store store, zmq::socket_t router, const Options& options,

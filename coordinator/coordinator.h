@@ -1,11 +1,12 @@
 #pragma once
 
-// The coordinator (DESIGN §4, issue 3 "Coordinator"): a ROUTER socket, one poll loop, the job
+// The coordinator: a ROUTER socket, one poll loop, the job
 // queue and its leases. Workers register with READY; the coordinator leases jobs against the
 // credit each worker asks for, keeps leases alive by heartbeats (both ways, every interval),
-// requeues the leases of a worker silent for kLiveness intervals, counts attempts, validates
-// results and hands them to the store writer thread. The database is the state: a coordinator
-// started on an existing file continues its search (Store::open_for_spec does the resume).
+// requeues the leases of a worker silent for kLiveness intervals, counts attempts, checks
+// every result at the door (coordinator/result_check.h) and hands it to the store writer thread.
+// The database is the state: a coordinator started on an existing file continues its search
+// (Store::open_for_spec does the resume).
 
 #include <atomic>
 #include <cstdint>
@@ -58,8 +59,13 @@ struct Summary {
 // that a bad endpoint never touches the database.
 // With `curve`, the socket is a CURVE server with that secret key, and libzmq asks the context's
 // ZAP handler (coordinator/zap.h, started before this call) about every client.
+// `tcp://localhost:PORT` binds 127.0.0.1; `tcp://[IPv6]:PORT` binds with ZMQ_IPV6 on.
 zmq::socket_t listen(zmq::context_t& context, const std::string& endpoint,
                      const proto::CurvePair* curve = nullptr);
+
+// The endpoint a socket from listen() is bound to, as libzmq reports it (ZMQ_LAST_ENDPOINT):
+// with the port libzmq chose for a `*`.
+std::string bound_endpoint(zmq::socket_t& socket);
 
 // The sentence refusing to serve `endpoint` unencrypted, or empty when that is fine: only
 // loopback and ipc/inproc endpoints may go without CURVE, unless `insecure` accepts the risk.

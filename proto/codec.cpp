@@ -27,6 +27,7 @@ struct Encoder {
     body["host"] = m.host;
     body["worker"] = m.worker;
     body["threads"] = m.threads;
+    if (!m.instance.empty()) body["instance"] = m.instance;
   }
   void operator()(const Request& m) { body["credit"] = m.credit; }
   void operator()(const Result& m) {
@@ -50,7 +51,7 @@ struct Encoder {
     body["wall_seconds"] = m.wall_seconds;
   }
   void operator()(const Error& m) {
-    body["lease"] = lease_json(m.lease);
+    if (m.lease) body["lease"] = lease_json(*m.lease);
     body["error"] = m.error.substr(0, kMaxStringBytes);
   }
   void operator()(const Heartbeat&) {}
@@ -116,7 +117,26 @@ void check_depth(std::string_view body) {
   }
 }
 
+// A type frame as it may appear in a log line: printable ASCII, at most 32 characters.
+std::string printable(std::string_view text) {
+  std::string out;
+  for (char c : text.substr(0, 32)) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u < 0x7f && c != '\'' && c != '\\') {
+      out += c;
+    } else {
+      static const char* digits = "0123456789abcdef";
+      out += "\\x";
+      out += digits[u >> 4];
+      out += digits[u & 15];
+    }
+  }
+  if (text.size() > 32) out += "...";
+  return out;
+}
+
 // Reads the fields of one JSON object, each exactly once, and refuses keys it did not read.
+// Every refusal names the message (or the part of it) and the field.
 class Reader {
  public:
   Reader(const json& object, std::string where) : object_(object), where_(std::move(where)) {
@@ -125,10 +145,12 @@ class Reader {
 
   const json& at(const char* key) {
     auto it = object_.find(key);
-    if (it == object_.end()) fail(where_ + " lacks the field \"" + key + "\"");
-    ++used_;
+    if (it == object_.end()) fail(where_ + " lacks the field '" + key + "'");
+    read_.emplace_back(key);
     return *it;
   }
+
+  bool has(const char* key) const { return object_.contains(key); }
 
   int64_t integer(const char* key, int64_t lo, int64_t hi) {
     const json& v = at(key);
@@ -140,7 +162,7 @@ class Reader {
     } else if (v.is_number_integer()) {
       x = v.get<int64_t>();
     } else {
-      fail(where_ + " field \"" + key + "\" is not an integer");
+      fail(where_ + " field '" + key + "' is not an integer");
     }
     if (x < lo || x > hi) out_of_range(key);
     return x;
@@ -153,14 +175,14 @@ class Reader {
     if (v.is_number_unsigned()) return v.get<uint64_t>();
     if (v.is_number_integer() && v.get<int64_t>() >= 0)
       return static_cast<uint64_t>(v.get<int64_t>());
-    fail(where_ + " field \"" + key + "\" is not a non-negative integer");
+    fail(where_ + " field '" + key + "' is not a non-negative integer");
   }
 
   double number(const char* key) { return finite(at(key), key); }
 
   std::vector<double> numbers(const char* key, size_t max_size) {
     const json& v = at(key);
-    if (!v.is_array()) fail(where_ + " field \"" + key + "\" is not an array");
+    if (!v.is_array()) fail(where_ + " field '" + key + "' is not an array");
     if (v.size() > max_size) out_of_range(key);
     std::vector<double> out;
     out.reserve(v.size());
@@ -170,48 +192,53 @@ class Reader {
 
   std::string string(const char* key) {
     const json& v = at(key);
-    if (!v.is_string()) fail(where_ + " field \"" + key + "\" is not a string");
+    if (!v.is_string()) fail(where_ + " field '" + key + "' is not a string");
     const auto& s = v.get_ref<const std::string&>();
     if (s.size() > kMaxStringBytes) out_of_range(key);
     return s;
   }
 
   Lease lease(const char* key) {
-    Reader r(at(key), where_ + " field \"" + key + "\"");
-    Lease lease{r.integer("job", 0, std::numeric_limits<int64_t>::max()), r.unsigned64("token")};
+    Reader r(at(key), where_ + " field '" + key + "'");
+    Lease lease{r.integer("job", 0, kMaxExactInteger), r.integer("token", 1, kMaxExactInteger)};
     r.finish();
     return lease;
   }
 
-  // Every key present must have been read: unknown fields are refused.
+  // Every key present must have been read: unknown fields are refused, by name.
   void finish() const {
-    if (used_ != object_.size()) fail(where_ + " has unknown fields");
+    if (read_.size() == object_.size()) return;
+    for (const auto& [key, value] : object_.items()) {
+      if (std::find(read_.begin(), read_.end(), key) == read_.end()) {
+        fail(where_ + " has unknown field '" + printable(key) + "'");
+      }
+    }
   }
 
  private:
   [[noreturn]] void out_of_range(const char* key) {
-    fail(where_ + " field \"" + key + "\" is out of range");
+    fail(where_ + " field '" + key + "' is out of range");
   }
   double finite(const json& v, const char* key) {
-    if (!v.is_number()) fail(where_ + " field \"" + key + "\" is not a number");
+    if (!v.is_number()) fail(where_ + " field '" + key + "' is not a number");
     const double x = v.get<double>();
-    if (!std::isfinite(x)) fail(where_ + " field \"" + key + "\" is not finite");
+    if (!std::isfinite(x)) fail(where_ + " field '" + key + "' is not finite");
     return x;
   }
 
   const json& object_;
   std::string where_;
-  size_t used_ = 0;
+  std::vector<std::string> read_;
 };
 
 Message decode_body(std::string_view type, Reader& r) {
-  const std::string where = std::string(type);
   if (type == "READY") {
     Ready m;
     m.sim_version = r.small("sim_version", 0, std::numeric_limits<int>::max());
     m.host = r.string("host");
     m.worker = r.string("worker");
     m.threads = r.small("threads", 1, kMaxThreads);
+    if (r.has("instance")) m.instance = r.string("instance");
     return m;
   }
   if (type == "REQUEST") return Request{r.small("credit", 0, kMaxThreads)};
@@ -229,10 +256,10 @@ Message decode_body(std::string_view type, Reader& r) {
     m.pc_groups = r.numbers("pc_groups", kMaxGroups);
     m.steps = r.integer("steps", 0, std::numeric_limits<int64_t>::max());
     const json& series = r.at("series");
-    if (!series.is_array()) fail("RESULT field \"series\" is not an array");
-    if (series.size() > kMaxSeriesRows) fail("RESULT field \"series\" is out of range");
-    for (const json& item : series) {
-      Reader sr(item, "RESULT series row");
+    if (!series.is_array()) fail("RESULT field 'series' is not an array");
+    if (series.size() > kMaxSeriesRows) fail("RESULT field 'series' is out of range");
+    for (size_t i = 0; i < series.size(); ++i) {
+      Reader sr(series[i], "RESULT series row " + std::to_string(i));
       SeriesRow row;
       row.t = sr.number("t");
       row.d = sr.number("d");
@@ -247,20 +274,20 @@ Message decode_body(std::string_view type, Reader& r) {
   }
   if (type == "ERROR") {
     Error m;
-    m.lease = r.lease("lease");
+    if (r.has("lease")) m.lease = r.lease("lease");
     m.error = r.string("error");
     return m;
   }
   if (type == "HEARTBEAT") return Heartbeat{};
   if (type == "BYE") {
     const json& returned = r.at("returned");
-    if (!returned.is_array()) fail("BYE field \"returned\" is not an array");
-    if (returned.size() > kMaxReturned) fail("BYE field \"returned\" is out of range");
+    if (!returned.is_array()) fail("BYE field 'returned' is not an array");
+    if (returned.size() > kMaxReturned) fail("BYE field 'returned' is out of range");
     Bye m;
-    for (const json& item : returned) {
-      Reader lr(item, "BYE lease");
+    for (size_t i = 0; i < returned.size(); ++i) {
+      Reader lr(returned[i], "BYE lease " + std::to_string(i));
       m.returned.push_back(
-          Lease{lr.integer("job", 0, std::numeric_limits<int64_t>::max()), lr.unsigned64("token")});
+          Lease{lr.integer("job", 0, kMaxExactInteger), lr.integer("token", 1, kMaxExactInteger)});
       lr.finish();
     }
     return m;
@@ -277,15 +304,15 @@ Message decode_body(std::string_view type, Reader& r) {
     m.lease = r.lease("lease");
     m.seed = r.unsigned64("seed");
     const json& scenario = r.at("scenario");
-    if (!scenario.is_object()) fail("JOB field \"scenario\" is not an object");
+    if (!scenario.is_object()) fail("JOB field 'scenario' is not an object");
     m.scenario = scenario;
     m.series_every = r.number("series_every");
-    if (m.series_every < 0) fail("JOB field \"series_every\" is out of range");
+    if (m.series_every < 0) fail("JOB field 'series_every' is out of range");
     return m;
   }
   if (type == "RECONNECT") return Reconnect{r.string("reason")};
   if (type == "DONE") return Done{r.string("reason")};
-  fail("unknown message type");
+  fail("unknown message type '" + printable(type) + "'");
 }
 
 bool known_type(std::string_view type) {
@@ -312,7 +339,7 @@ Frames encode(const Message& message, int protocol) {
 }
 
 Message decode(std::string_view type, std::string_view body) {
-  if (!known_type(type)) fail("unknown message type");
+  if (!known_type(type)) fail("unknown message type '" + printable(type) + "'");
   if (body.size() > kMaxBodyBytes) fail("the message body is too large");
   check_depth(body);
   const json parsed = json::parse(body.begin(), body.end(), nullptr, /*allow_exceptions=*/false);
@@ -320,7 +347,7 @@ Message decode(std::string_view type, std::string_view body) {
   Reader r(parsed, std::string(type));
   const json& protocol = r.at("protocol");
   if (!protocol.is_number_integer())
-    fail(std::string(type) + " field \"protocol\" is not an integer");
+    fail(std::string(type) + " field 'protocol' is not an integer");
   const int64_t version = protocol.is_number_unsigned()
                               ? static_cast<int64_t>(std::min<uint64_t>(
                                     protocol.get<uint64_t>(), std::numeric_limits<int>::max()))

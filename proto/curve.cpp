@@ -35,7 +35,40 @@ std::vector<std::string> key_lines(const std::string& path) {
   return lines;
 }
 
+// Which half of a pair a key file holds, as far as it says: keygen heads each file with a
+// comment naming it, and names the files NAME.key and NAME.key_secret. Any 32 bytes are a valid
+// secret key, so the key itself cannot tell; a file that says it is the other half is refused at
+// start instead of failing every handshake until the worker's patience runs out.
+enum class KeyHalf { unknown, public_key, secret_key };
+
+KeyHalf declared_half(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    line = trim(line);
+    if (line.empty()) continue;
+    if (line[0] != '#') break;
+    if (line.find("secret key") != std::string::npos) return KeyHalf::secret_key;
+    if (line.find("public key") != std::string::npos) return KeyHalf::public_key;
+  }
+  const std::string ext = fs::path(path).extension().string();
+  if (ext == ".key_secret") return KeyHalf::secret_key;
+  if (ext == ".key") return KeyHalf::public_key;
+  return KeyHalf::unknown;
+}
+
 std::string single_key(const std::string& path, const char* what) {
+  const KeyHalf half = declared_half(path);
+  if (std::string(what) == "secret" && half == KeyHalf::public_key) {
+    throw std::invalid_argument("the file " + path +
+                                " holds a public key, where a secret key is needed: pass this "
+                                "peer's own NAME.key_secret.");
+  }
+  if (std::string(what) == "public" && half == KeyHalf::secret_key) {
+    throw std::invalid_argument("the file " + path +
+                                " holds a secret key, where a public key is needed: pass the "
+                                "peer's NAME.key, and keep the secret one private.");
+  }
   const std::vector<std::string> lines = key_lines(path);
   if (lines.size() != 1 || !valid_z85_key(lines[0])) {
     throw std::invalid_argument(std::string("the file ") + path + " does not hold one z85 " + what +
@@ -121,6 +154,10 @@ std::set<std::string> read_allow_list(const std::string& path) {
                                   " holds no public key files (*.key).");
     }
     return keys;
+  }
+  if (declared_half(path) == KeyHalf::secret_key) {
+    throw std::invalid_argument("the allow-list " + path +
+                                " holds a secret key; list the workers' public keys (NAME.key).");
   }
   for (const std::string& line : key_lines(path)) {
     if (!valid_z85_key(line)) {

@@ -30,7 +30,9 @@ TcpAddress split_tcp(const std::string& rest) {
   return a;
 }
 
-bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+bool starts_with(const std::string& s, const char* prefix) {
+  return s.rfind(prefix, 0) == 0;
+}
 
 }  // namespace
 
@@ -82,6 +84,15 @@ bool local_endpoint(const std::string& endpoint) {
   if (!starts_with(a.host, "127.")) return false;
   // 127.a.b.c with numeric parts only.
   return a.host.find_first_not_of("0123456789.") == std::string::npos;
+}
+
+bool ipv6_endpoint(const std::string& endpoint) {
+  return starts_with(endpoint, "tcp://[");
+}
+
+std::string bindable_endpoint(const std::string& endpoint) {
+  if (starts_with(endpoint, "tcp://localhost:")) return "tcp://127.0.0.1:" + endpoint.substr(16);
+  return endpoint;
 }
 
 }  // namespace swarmgrid::proto

@@ -1,11 +1,12 @@
 #pragma once
 
-// The wire messages between coordinator and worker (DESIGN §4). Every message is two ZeroMQ
+// The wire messages between coordinator and worker; docs/protocol.md is their reference (every
+// field, its range, who sends it and what the receiver does). Every message is two ZeroMQ
 // frames, [type][JSON body], and every body carries "protocol": the version below. A ROUTER
 // adds the peer's identity frame in front; proto/wire.h handles that envelope.
 //
 // Worker -> coordinator: READY, REQUEST, RESULT, ERROR, HEARTBEAT, BYE.
-// Coordinator -> worker: WELCOME, REFUSE, JOB, HEARTBEAT, RECONNECT, DONE.
+// Coordinator -> worker: WELCOME, REFUSE, JOB, ERROR, HEARTBEAT, RECONNECT, DONE.
 //
 // The conversation (Paranoid Pirate with credit): a worker sends READY; the coordinator answers
 // WELCOME (or REFUSE, saying what differs). The worker then sends REQUEST{credit: k} for its k
@@ -15,6 +16,7 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -23,7 +25,9 @@ namespace swarmgrid::proto {
 
 // Bump on any change to a message's frames or fields. REFUSE is frozen across versions (type
 // "REFUSE", fields "protocol" and "reason") so that any worker can read why it was refused.
-inline constexpr int kProtocolVersion = 1;
+// Version 2: lease tokens below 2^53 (exact in every JSON decoder), READY's "instance", ERROR
+// sent back to a worker whose message or result was refused.
+inline constexpr int kProtocolVersion = 2;
 
 // Heartbeat defaults: both sides send one every interval; a peer silent for kLiveness intervals
 // is dead (1 s and 5 -> dead after 5 s of silence).
@@ -38,12 +42,15 @@ inline constexpr int kMaxThreads = 4096;
 inline constexpr size_t kMaxGroups = 4096;
 inline constexpr size_t kMaxReturned = 65536;
 inline constexpr size_t kMaxSeriesRows = 100000;
+// Integers on the wire that are not seeds stay at or below 2^53 - 1, the largest integer every
+// JSON decoder reads exactly (JavaScript numbers, jq, decoders that parse into a double).
+inline constexpr int64_t kMaxExactInteger = (int64_t{1} << 53) - 1;
 
-// A lease: the coordinator's grant of one job to one worker. The token is unique per grant,
-// so a result for an older grant of the same job is recognised as late.
+// A lease: the coordinator's grant of one job to one worker. The token (1 to kMaxExactInteger)
+// is unique per grant, so a result for an older grant of the same job is recognised as late.
 struct Lease {
   int64_t job = 0;
-  uint64_t token = 0;
+  int64_t token = 0;
   friend bool operator==(const Lease&, const Lease&) = default;
 };
 
@@ -52,8 +59,12 @@ struct Lease {
 struct Ready {
   int sim_version = 0;
   std::string host;    // hostname of the worker's machine
-  std::string worker;  // a readable name for logs, e.g. "host/pid"
+  std::string worker;  // the worker's identity in the store (--name; default "host/pid")
   int threads = 0;     // simulation threads (the most jobs it will ever hold)
+  // Chosen once per worker process and kept across reconnects, so that the coordinator can
+  // tell the same worker registering on a new connection from another worker of the same
+  // name. Optional on the wire (empty: not sent).
+  std::string instance;
   friend bool operator==(const Ready&, const Ready&) = default;
 };
 
@@ -82,9 +93,11 @@ struct Result {
   friend bool operator==(const Result&, const Result&) = default;
 };
 
-// The job could not be run (bad scenario, exception in the simulator).
+// Worker -> coordinator: the job under `lease` could not be run (bad scenario, exception in the
+// simulator). Coordinator -> worker: a message of the worker was refused (a result that failed
+// the checks, with its lease; or a message that did not decode, without one).
 struct Error {
-  Lease lease;
+  std::optional<Lease> lease;
   std::string error;  // one sentence
   friend bool operator==(const Error&, const Error&) = default;
 };

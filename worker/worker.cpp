@@ -12,7 +12,9 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
 
+#include "proto/endpoint.h"
 #include "proto/wire.h"
 #include "sim/run.h"
 #include "sim/version.h"
@@ -70,6 +72,10 @@ class Session {
         backoff_ms_(options.backoff_initial_ms),
         rng_(std::random_device{}()) {
     name_ = options.name.empty() ? host_name() + "/" + std::to_string(::getpid()) : options.name;
+    // One per process run, kept across reconnects (READY's instance).
+    std::ostringstream instance;
+    instance << std::hex << std::setw(16) << std::setfill('0') << rng_();
+    instance_ = instance.str();
     last_contact_ = Clock::now();
     reconnect_at_ = last_contact_;  // connect at once
   }
@@ -95,6 +101,7 @@ class Session {
   Pool& pool_;
   const int threads_;
   std::string name_;
+  std::string instance_;
 
   std::unique_ptr<zmq::socket_t> socket_;
   State state_ = State::disconnected;
@@ -117,6 +124,7 @@ void Session::connect() {
   socket_ = std::make_unique<zmq::socket_t>(context_, zmq::socket_type::dealer);
   socket_->set(zmq::sockopt::linger, 0);
   socket_->set(zmq::sockopt::maxmsgsize, static_cast<int64_t>(2 * proto::kMaxBodyBytes));
+  if (proto::ipv6_endpoint(options_.endpoint)) socket_->set(zmq::sockopt::ipv6, 1);
   if (!options_.coordinator_key.empty()) {
     // z85 keys with their terminators (41 bytes), which libzmq decodes itself.
     const auto key = [this](int option, const std::string& z85) {
@@ -139,6 +147,7 @@ void Session::connect() {
   ready.host = host_name();
   ready.worker = name_;
   ready.threads = threads_;
+  ready.instance = instance_;
   state_ = State::registering;
   last_heard_ = Clock::now();
   requested_ = 0;
@@ -219,6 +228,12 @@ void Session::handle(const proto::Message& message, int& exit_code) {
          << std::endl;
     drop_socket();
     connect();
+  } else if (const auto* error = std::get_if<proto::Error>(&message)) {
+    // The coordinator refused something this worker sent: say so, and keep working.
+    log_ << "worker: the coordinator refused "
+         << (error->lease ? "the outcome of job " + std::to_string(error->lease->job)
+                          : std::string("a message"))
+         << ": " << error->error << std::endl;
   } else if (const auto* done = std::get_if<proto::Done>(&message)) {
     log_ << "worker: the search is finished (" << done->reason << "); exiting" << std::endl;
     exit_code = kExitDone;
@@ -252,7 +267,16 @@ int Session::loop(const std::atomic<int>& stop_requests) {
       return kExitDone;
     }
 
-    // Timers: reconnect, liveness, heartbeat.
+    // Timers: patience, reconnect, liveness, heartbeat. Not registered and nothing heard from
+    // any coordinator for --patience: give up now, without waiting out a liveness period.
+    if (state_ != State::connected && now - last_contact_ >= options_.patience) {
+      drop_socket();
+      log_ << "worker: giving up: no coordinator at " << options_.endpoint << " for "
+           << seconds_text(seconds_between(last_contact_, now)) << " (--patience "
+           << seconds_text(std::chrono::duration<double>(options_.patience).count()) << ")"
+           << std::endl;
+      return kExitNoCoordinator;
+    }
     if (state_ == State::disconnected && now >= reconnect_at_) connect();
     if (state_ != State::disconnected && now - last_heard_ > liveness()) {
       std::string why = state_ == State::registering
@@ -274,6 +298,10 @@ int Session::loop(const std::atomic<int>& stop_requests) {
     }
     auto next = now + milliseconds(100);  // the stop flag is looked at this often
     if (state_ == State::disconnected) next = std::min(next, reconnect_at_);
+    if (state_ != State::connected) {
+      next = std::min(
+          next, last_contact_ + std::chrono::duration_cast<Clock::duration>(options_.patience));
+    }
     const auto wait = std::chrono::duration_cast<milliseconds>(next - now).count();
     if (zmq_poll(items, count, static_cast<long>(std::max<int64_t>(wait, 0))) < 0) {
       if (zmq_errno() == EINTR) continue;
@@ -285,7 +313,9 @@ int Session::loop(const std::atomic<int>& stop_requests) {
       for (proto::Message& outcome : pool_.take_finished()) {
         const proto::Lease lease = std::visit(
             [](const auto& m) -> proto::Lease {
-              if constexpr (requires { m.lease; }) {
+              if constexpr (std::is_same_v<std::decay_t<decltype(m)>, proto::Error>) {
+                return m.lease.value_or(proto::Lease{});
+              } else if constexpr (requires { m.lease; }) {
                 return m.lease;
               } else {
                 return {};

@@ -17,7 +17,7 @@ namespace {
 
 std::vector<Message> samples() {
   Result result;
-  result.lease = {42, 0xFFFFFFFFFFFFFFFFull};
+  result.lease = {42, kMaxExactInteger};
   result.seed = 7;
   result.sim_version = 1;
   result.cost = 123456.78901234567;
@@ -35,10 +35,12 @@ std::vector<Message> samples() {
   job.seed = 18446744073709551615ull;
   job.scenario = {{"groups", 3}, {"controller", {{"vl2", -0.9}}}};
   job.series_every = 5;
-  return {Ready{1, "host", "host/1", 8},
+  return {Ready{1, "host", "host/1", 8, "0123456789abcdef"},
+          Ready{1, "host", "host/1", 8, ""},
           Request{3},
           result,
-          Error{{1, 2}, "the scenario cannot be placed"},
+          Error{Lease{1, 2}, "the scenario cannot be placed"},
+          Error{std::nullopt, "RESULT has unknown field 'scenario'"},
           Heartbeat{},
           Bye{{{1, 2}, {3, 4}}},
           Welcome{"paper-grid", 1000},
@@ -75,12 +77,15 @@ DecodeError::Kind kind_of(std::string_view type, std::string_view body) {
 }
 
 TEST(ProtoCodec, AnotherProtocolVersionIsNamed) {
-  try {
-    decode("READY", R"({"protocol": 2, "anything": true})");
-    FAIL();
-  } catch (const DecodeError& e) {
-    EXPECT_EQ(e.kind(), DecodeError::Kind::protocol_mismatch);
-    EXPECT_EQ(e.peer_protocol(), 2);
+  EXPECT_EQ(kProtocolVersion, 2);
+  for (int version : {1, 3}) {
+    try {
+      decode("READY", R"({"protocol": )" + std::to_string(version) + R"(, "anything": true})");
+      FAIL();
+    } catch (const DecodeError& e) {
+      EXPECT_EQ(e.kind(), DecodeError::Kind::protocol_mismatch);
+      EXPECT_EQ(e.peer_protocol(), version);
+    }
   }
   // REFUSE is frozen: a worker of any version reads why it was refused.
   EXPECT_EQ(decode("REFUSE", R"({"protocol": 7, "reason": "why"})"), Message(Refuse{"why"}));
@@ -88,32 +93,81 @@ TEST(ProtoCodec, AnotherProtocolVersionIsNamed) {
 
 TEST(ProtoCodec, MalformedMessagesAreDecodeErrors) {
   using K = DecodeError::Kind;
-  EXPECT_EQ(kind_of("NOPE", R"({"protocol": 1})"), K::malformed);
+  EXPECT_EQ(kind_of("NOPE", R"({"protocol": 2})"), K::malformed);
   EXPECT_EQ(kind_of("HEARTBEAT", "not json"), K::malformed);
   EXPECT_EQ(kind_of("HEARTBEAT", "[1]"), K::malformed);
   EXPECT_EQ(kind_of("HEARTBEAT", "{}"), K::malformed);
   EXPECT_EQ(kind_of("HEARTBEAT", R"({"protocol": "1"})"), K::malformed);
-  EXPECT_EQ(kind_of("HEARTBEAT", R"({"protocol": 1, "extra": 0})"), K::malformed);
-  EXPECT_EQ(kind_of("REQUEST", R"({"protocol": 1})"), K::malformed);
-  EXPECT_EQ(kind_of("REQUEST", R"({"protocol": 1, "credit": -1})"), K::malformed);
-  EXPECT_EQ(kind_of("REQUEST", R"({"protocol": 1, "credit": 1.5})"), K::malformed);
-  EXPECT_EQ(kind_of("READY", R"({"protocol": 1, "sim_version": 1, "host": "h",
+  EXPECT_EQ(kind_of("HEARTBEAT", R"({"protocol": 2, "extra": 0})"), K::malformed);
+  EXPECT_EQ(kind_of("REQUEST", R"({"protocol": 2})"), K::malformed);
+  EXPECT_EQ(kind_of("REQUEST", R"({"protocol": 2, "credit": -1})"), K::malformed);
+  EXPECT_EQ(kind_of("REQUEST", R"({"protocol": 2, "credit": 1.5})"), K::malformed);
+  EXPECT_EQ(kind_of("READY", R"({"protocol": 2, "sim_version": 1, "host": "h",
                                  "worker": "w", "threads": 0})"),
             K::malformed);
-  EXPECT_EQ(kind_of("ERROR", R"({"protocol": 1, "lease": {"job": -1, "token": 1},
+  EXPECT_EQ(kind_of("ERROR", R"({"protocol": 2, "lease": {"job": -1, "token": 1},
                                  "error": "e"})"),
             K::malformed);
-  EXPECT_EQ(kind_of("JOB", R"({"protocol": 1, "lease": {"job": 1, "token": 1}, "seed": 1,
+  EXPECT_EQ(kind_of("JOB", R"({"protocol": 2, "lease": {"job": 1, "token": 1}, "seed": 1,
                                "scenario": [], "series_every": 0})"),
             K::malformed);
   // A cost that overflows a double is not a finite number.
-  std::string body = encode(samples()[2]).body;
+  std::string body = encode(samples()[3]).body;
   body.replace(body.find("\"cost\":") + 7, 18, "1e999");
   EXPECT_EQ(kind_of("RESULT", body), K::malformed);
   EXPECT_EQ(kind_of("HEARTBEAT", std::string(100000, '[')), K::malformed);
   EXPECT_EQ(kind_of("HEARTBEAT", std::string(kMaxBodyBytes + 1, ' ')), K::malformed);
   EXPECT_THROW(decode(std::vector<std::string>{"HEARTBEAT"}), DecodeError);
   EXPECT_THROW(decode(std::vector<std::string>{"HEARTBEAT", "{}", "{}"}), DecodeError);
+}
+
+// Version 2's lease tokens: 1 to 2^53 - 1, which every JSON decoder reads exactly (a double
+// holds every integer up to 2^53). Version 1 drew them from all of uint64.
+TEST(ProtoCodec, LeaseTokensStayBelowTwoToThe53) {
+  const std::string max = std::to_string(kMaxExactInteger);
+  EXPECT_EQ(max, "9007199254740991");
+  const std::string ok =
+      R"({"protocol": 2, "lease": {"job": 1, "token": )" + max + R"(}, "error": "e"})";
+  EXPECT_EQ(decode("ERROR", ok), Message(Error{Lease{1, kMaxExactInteger}, "e"}));
+  // A double reads the token back exactly: what JavaScript or jq would see.
+  EXPECT_EQ(static_cast<int64_t>(static_cast<double>(kMaxExactInteger)), kMaxExactInteger);
+  for (const char* token : {"9007199254740992", "18446744073709551615", "0", "-1", "1.5"}) {
+    try {
+      decode("ERROR", std::string(R"({"protocol": 2, "lease": {"job": 1, "token": )") + token +
+                          R"(}, "error": "e"})");
+      ADD_FAILURE() << token;
+    } catch (const DecodeError& e) {
+      EXPECT_NE(std::string(e.what()).find("field 'lease' field 'token'"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+std::string refusal(std::string_view type, std::string_view body) {
+  try {
+    decode(type, body);
+  } catch (const DecodeError& e) {
+    return e.what();
+  }
+  return "(decoded)";
+}
+
+// Every refusal names the field (or the type) at fault, as it was sent.
+TEST(ProtoCodec, RefusalsNameTheFieldAndTheType) {
+  EXPECT_EQ(refusal("FOO", "{}"), "unknown message type 'FOO'");
+  EXPECT_EQ(refusal("\xff\n", "{}"), "unknown message type '\\xff\\x0a'");
+  auto body = nlohmann::json::parse(encode(samples()[3]).body);
+  body["scenario"] = nlohmann::json::object();
+  EXPECT_EQ(refusal("RESULT", body.dump()), "RESULT has unknown field 'scenario'");
+  body.erase("scenario");
+  body["series"][1]["extra"] = 1;
+  EXPECT_EQ(refusal("RESULT", body.dump()), "RESULT series row 1 has unknown field 'extra'");
+  EXPECT_EQ(refusal("REQUEST", R"({"protocol": 2})"), "REQUEST lacks the field 'credit'");
+  EXPECT_EQ(refusal("REQUEST", R"({"protocol": 2, "credit": "1"})"),
+            "REQUEST field 'credit' is not an integer");
+  EXPECT_EQ(refusal("READY", R"({"protocol": 2, "sim_version": 1, "host": "h", "worker": "w",
+                                 "threads": 1, "instance": 5})"),
+            "READY field 'instance' is not a string");
 }
 
 // A cheap in-test fuzzer: mutated valid messages either decode or throw DecodeError.

@@ -4,3 +4,10 @@ add_executable(service_test service_test.cpp)
 target_link_libraries(service_test PRIVATE swarmgrid_store swarmgrid_spec swarmgrid_test_support GTest::gtest_main)
 gtest_discover_tests(service_test PROPERTIES LABELS service TIMEOUT 300)
 
+
+# The coordinator's door: fake workers with live leases send results, messages and names it
+# must refuse (each refusal told, counted as an attempt, nothing stored).
+add_executable(door_test door_test.cpp)
+target_link_libraries(door_test PRIVATE swarmgrid_worker swarmgrid_proto swarmgrid_test_support
+                                        GTest::gtest_main)
+gtest_discover_tests(door_test PROPERTIES LABELS service TIMEOUT 300)

@@ -284,7 +284,7 @@ TEST(Service, WorkersOfAnotherProtocolOrSimVersionAreRefused) {
       4);
   EXPECT_NE(read_file(protocol_log)
                 .find("refused this worker: the worker speaks protocol version 99 and this "
-                      "coordinator speaks protocol version 1"),
+                      "coordinator speaks protocol version 2"),
             std::string::npos)
       << read_file(protocol_log);
 
