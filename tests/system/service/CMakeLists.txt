@@ -11,3 +11,8 @@ add_executable(door_test door_test.cpp)
 target_link_libraries(door_test PRIVATE swarmgrid_worker swarmgrid_proto swarmgrid_test_support
                                         GTest::gtest_main)
 gtest_discover_tests(door_test PROPERTIES LABELS service TIMEOUT 300)
+
+# What docs/service.md promises about endpoints, key files, --patience, --name and leaving.
+add_executable(contract_test contract_test.cpp)
+target_link_libraries(contract_test PRIVATE swarmgrid_test_support GTest::gtest_main)
+gtest_discover_tests(contract_test PROPERTIES LABELS service TIMEOUT 300)
