@@ -9,7 +9,7 @@ packages=(
   libzmq3-dev cppzmq-dev libsqlite3-dev sqlite3 libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format clang libclang-rt-14-dev
-  dpkg-dev systemd python3 python3-yaml iproute2
+  dpkg-dev systemd python3 python3-yaml python3-zmq iproute2
 )
 
 missing=()

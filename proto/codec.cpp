@@ -254,7 +254,7 @@ Message decode_body(std::string_view type, Reader& r) {
     m.d_groups = r.numbers("d_groups", kMaxGroups);
     m.u_groups = r.numbers("u_groups", kMaxGroups);
     m.pc_groups = r.numbers("pc_groups", kMaxGroups);
-    m.steps = r.integer("steps", 0, std::numeric_limits<int64_t>::max());
+    m.steps = r.integer("steps", 0, kMaxExactInteger);
     const json& series = r.at("series");
     if (!series.is_array()) fail("RESULT field 'series' is not an array");
     if (series.size() > kMaxSeriesRows) fail("RESULT field 'series' is out of range");
