@@ -143,6 +143,10 @@ TEST_F(Door, EveryBadResultIsRefusedToldAndFailedAndNothingIsStored) {
        "RESULT series row 3 field 't' is 3.3, not 3"},
       {"three-groups", [](proto::Result& r) { r.pc_groups.push_back(0.5); },
        "RESULT field 'pc_groups' has 3 values, not one per group (2 groups)"},
+      {"row-groups", [](proto::Result& r) { r.series[2].pc_groups.push_back(0.5); },
+       "RESULT series row 2 field 'pc_groups' has 3 values, not one per group (2 groups)"},
+      {"no-d-groups", [](proto::Result& r) { r.d_groups.clear(); },
+       "RESULT field 'd_groups' has 0 values, not one per group (2 groups)"},
       {"group-pc", [](proto::Result& r) { r.pc_groups[1] = 1.5; },
        "RESULT field 'pc_groups' value 1 is 1.5, not in [0, 1]"},
       {"steps", [](proto::Result& r) { r.steps = 29; },
@@ -195,8 +199,8 @@ TEST_F(Door, EveryBadResultIsRefusedToldAndFailedAndNothingIsStored) {
                 "--heartbeat-ms", "200", "--patience", "60s"},
                dir / "real.log");
   EXPECT_EQ(real.wait(), 0) << real.log();
-  // 9 refused results over 8 jobs (each requeued at the front): some job took 2 of them, and
-  // 3 attempts fail a job for good; so expect exit 0 or 4 (some failed) but never a stored fake.
+  // 11 refused results over 8 jobs (each requeued at the front, so one job may take 3 of them
+  // and fail for good): exit 0 or 4, but never a stored fake.
   const int code = coordinator.wait();
   EXPECT_TRUE(code == 0 || code == 4) << coordinator.log();
   SqlFile d(db);
@@ -233,6 +237,15 @@ TEST_F(Door, MalformedMessagesAreToldByFieldAndType) {
   EXPECT_NE(log.find("RESULT has unknown field 'scenario' (from worker sloppy)"), std::string::npos)
       << log;
   // (The FOO and WELCOME lines fall in the same 5 s as the first: rate-limited, not logged.)
+  // A burst is told once; the next ERROR counts what was not told.
+  fake.idle(1100ms);
+  for (int i = 0; i < 10; ++i) fake.send_frames("FOO", R"({"protocol": 2})");
+  EXPECT_EQ(error_text(fake.next()), "ERROR unknown message type 'FOO'");
+  EXPECT_FALSE(fake.next(500).has_value()) << "one ERROR a second at most";
+  fake.idle(700ms);
+  fake.send_frames("BAR", R"({"protocol": 2})");
+  EXPECT_EQ(error_text(fake.next()),
+            "ERROR unknown message type 'BAR' (and 9 more refusal(s) since the last ERROR)");
   // The lease is still live: the well-formed result is then accepted.
   fake.send(result);
   EXPECT_TRUE(eventually([&] { return SqlFile(db).scalar("SELECT count(*) FROM results") == 1; }));
