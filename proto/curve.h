@@ -1,6 +1,6 @@
 #pragma once
 
-// ZeroMQ CURVE keys for the service (issue 5 "Authentication"): key files written by
+// ZeroMQ CURVE keys for the service: key files written by
 // `swarmgrid keygen` and allow-lists (proto/endpoint.h says which endpoints need them).
 //
 // Files: NAME.key holds the public key, NAME.key_secret the secret key (mode 0600), each as one
@@ -28,10 +28,12 @@ CurvePair generate_curve_pair();
 void write_curve_pair(const std::string& dir, const std::string& name, const CurvePair& pair);
 
 // Reads a secret key file and derives its public key. Throws std::invalid_argument with a
-// sentence naming the file and what is wrong.
+// sentence naming the file and what is wrong, also when the file says it holds a public key
+// (keygen's "# ... public key" heading, or the name NAME.key).
 CurvePair read_curve_secret(const std::string& path);
 
 // Reads a public key file (one z85 key; blank lines and lines starting with # are skipped).
+// Refuses a file that says it holds a secret key (heading, or the name NAME.key_secret).
 std::string read_curve_public(const std::string& path);
 
 // An allow-list: a directory (every *.key file in it) or one file with one z85 key per line.

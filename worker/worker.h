@@ -1,13 +1,14 @@
 #pragma once
 
-// The stateless worker (DESIGN §4, issue 3 "Worker"): connects a DEALER to the coordinator,
+// The stateless worker: connects a DEALER to the coordinator,
 // registers, keeps exactly `threads` jobs in flight on a pool of simulation threads (off the
 // socket thread), and reports each result. One poll loop on the socket thread watches the
 // socket, the pool's wake-up pipe and the timers (heartbeat, liveness, reconnect).
 //
 // If the coordinator goes silent for kLiveness heartbeat intervals the worker drops the socket
 // and reconnects with exponential backoff (1 s -> 32 s, with jitter), saying so on each retry;
-// after `patience` without a coordinator it gives up (kExitNoCoordinator).
+// after `patience` without hearing any coordinator it gives up (kExitNoCoordinator); while not
+// registered it gives up as soon as `patience` has passed, even within a liveness period.
 
 #include <atomic>
 #include <chrono>
@@ -36,7 +37,7 @@ struct Options {
   std::string endpoint;  // e.g. tcp://127.0.0.1:5555, ipc:///tmp/x.sock, inproc://run
   int threads = 0;       // simulation threads; 0: every core
   std::chrono::milliseconds patience = std::chrono::minutes(10);
-  std::string name;  // for logs; default "host/pid"
+  std::string name;  // the worker's identity in the store and the log; default "host/pid"
   // CURVE (both or neither): this worker's key pair and the coordinator's public key (z85).
   proto::CurvePair curve;
   std::string coordinator_key;
