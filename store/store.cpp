@@ -413,41 +413,6 @@ Provenance current_provenance(int protocol_version, std::string command_line) {
   return p;
 }
 
-std::string check_result(const Spec& spec, const Job& job, const sim::RunResult& run) {
-  const sim::Snapshot& f = run.final;
-  if (!std::isfinite(run.cost) || !std::isfinite(f.d) || !std::isfinite(f.u) ||
-      !std::isfinite(f.pc) || !finite_all(f.d_groups) || !finite_all(f.u_groups) ||
-      !finite_all(f.pc_groups)) {
-    return "the result of job " + std::to_string(job.index) + " has a non-finite metric.";
-  }
-  for (const sim::SeriesRow& row : run.series) {
-    if (!std::isfinite(row.t) || !std::isfinite(row.d) || !std::isfinite(row.u) ||
-        !std::isfinite(row.pc) || !finite_all(row.pc_groups)) {
-      return "the time series of job " + std::to_string(job.index) + " has a non-finite value.";
-    }
-  }
-  if (run.seed != job.seed) {
-    return "the result of job " + std::to_string(job.index) + " is for seed " +
-           std::to_string(run.seed) + ", not " + std::to_string(job.seed) + ".";
-  }
-  if (run.sim_version != sim::kSimVersion) {
-    return "the result of job " + std::to_string(job.index) + " comes from sim_version " +
-           std::to_string(run.sim_version) + ", not " + std::to_string(sim::kSimVersion) + ".";
-  }
-  const sim::Scenario scenario = job_scenario(spec, job);
-  if (run.steps != scenario.steps()) {
-    return "the result of job " + std::to_string(job.index) + " ran " + std::to_string(run.steps) +
-           " steps, not " + std::to_string(scenario.steps()) + ".";
-  }
-  const auto groups = static_cast<size_t>(scenario.groups);
-  if (f.pc_groups.size() != groups || (!f.d_groups.empty() && f.d_groups.size() != groups) ||
-      (!f.u_groups.empty() && f.u_groups.size() != groups)) {
-    return "the result of job " + std::to_string(job.index) + " has per-group values for " +
-           std::to_string(f.pc_groups.size()) + " groups, not " + std::to_string(groups) + ".";
-  }
-  return {};
-}
-
 // ---- Store: opening --------------------------------------------------------------------------
 
 struct StoreAccess {

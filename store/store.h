@@ -214,11 +214,6 @@ class Store {
   int64_t run_id_ = 0;
 };
 
-// Empty when a result is fit to commit for `job` of `spec` (finite metrics, the job's seed,
-// this build's sim_version, per-group vectors of the spec's group count); otherwise one
-// sentence. The coordinator uses it to validate what a worker sent.
-std::string check_result(const Spec& spec, const Job& job, const sim::RunResult& run);
-
 // Seconds since the Unix epoch, with sub-second precision (the store's time unit).
 double unix_now();
 // A store time as "2026-12-13 16:30:47 UTC".

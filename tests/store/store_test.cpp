@@ -215,17 +215,6 @@ TEST(Store, StoredResultIsBitIdenticalToTheRun) {
   EXPECT_EQ(static_cast<uint64_t>(sqlite3_column_int64(st, 5)), store.jobs()[3].seed);
   EXPECT_EQ(sqlite3_column_int64(st, 6), r.run.steps);
   sqlite3_finalize(st);
-  EXPECT_EQ(check_result(store.spec(), store.jobs()[3], r.run), "");
-  sim::RunResult bad = r.run;
-  bad.cost = std::nan("");
-  EXPECT_NE(check_result(store.spec(), store.jobs()[3], bad).find("non-finite"), std::string::npos);
-  bad = r.run;
-  bad.seed += 1;
-  EXPECT_NE(check_result(store.spec(), store.jobs()[3], bad).find("seed"), std::string::npos);
-  bad = r.run;
-  bad.sim_version += 1;
-  EXPECT_NE(check_result(store.spec(), store.jobs()[3], bad).find("sim_version"),
-            std::string::npos);
 }
 
 TEST(Store, ABatchIsAllOrNothing) {
