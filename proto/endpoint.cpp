@@ -49,8 +49,9 @@ std::string endpoint_problem(const std::string& endpoint, EndpointUse use) {
     return {};
   }
   if (!starts_with(endpoint, "tcp://")) {
-    return "\"" + endpoint + "\" is not an endpoint: use tcp://HOST:PORT" +
-           ", ipc://PATH or inproc://NAME.";
+    // inproc:// is accepted (swarmgrid run uses it) but not suggested: no other process can
+    // reach it.
+    return "\"" + endpoint + "\" is not an endpoint: use tcp://HOST:PORT or ipc://PATH.";
   }
   const TcpAddress a = split_tcp(endpoint.substr(6));
   if (!a.ok) return "the endpoint " + endpoint + " has an unclosed [ in its IPv6 address.";

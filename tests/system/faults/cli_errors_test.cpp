@@ -221,8 +221,12 @@ std::vector<Case> cases() {
       // Not a transport at all: said so before the encryption rule is applied.
       {{"coordinator", "--preset", "test-tiny", "--db", "x.db", "--bind", "nonsense://here"},
        2,
-       "swarmgrid: \"nonsense://here\" is not an endpoint: use tcp://HOST:PORT, ipc://PATH or "
-       "inproc://NAME."},
+       "swarmgrid: \"nonsense://here\" is not an endpoint: use tcp://HOST:PORT or ipc://PATH."},
+      // inproc:// reaches threads of one process: no worker could ever connect.
+      {{"coordinator", "--preset", "test-tiny", "--db", "x.db", "--bind", "inproc://search"},
+       2,
+       "swarmgrid: a coordinator cannot serve inproc://search: inproc:// reaches only threads of "
+       "the same process (`swarmgrid run` uses it); bind ipc://PATH or tcp://HOST:PORT."},
       {{"coordinator", "--preset", "test-tiny", "--db", "x.db", "--bind", "tcp://0.0.0.0:5555"},
        2,
        "swarmgrid: refusing to listen on tcp://0.0.0.0:5555 without encryption, since anyone who "
@@ -244,8 +248,17 @@ std::vector<Case> cases() {
        "swarmgrid: --threads must be from 0 (every core) to 4096."},
       {{"worker", "--connect", "nonsense"},
        2,
-       "swarmgrid: \"nonsense\" is not an endpoint: use tcp://HOST:PORT, ipc://PATH or "
-       "inproc://NAME."},
+       "swarmgrid: \"nonsense\" is not an endpoint: use tcp://HOST:PORT or ipc://PATH."},
+      {{"worker", "--connect", "inproc://search"},
+       2,
+       "swarmgrid: a worker cannot connect to inproc://search: inproc:// reaches only threads of "
+       "the same process; connect to the coordinator's ipc://PATH or tcp://HOST:PORT."},
+      {{"worker", "--connect", "tcp://127.0.0.1:1", "--name", ""},
+       2,
+       "swarmgrid: --name must not be empty: it is the worker's identity in the results."},
+      {{"worker", "--connect", "tcp://127.0.0.1:1", "--patience", "0"},
+       2,
+       "swarmgrid: --patience must be longer than 0, e.g. 500ms or 30s."},
       {{"worker", "--connect", "tcp://127.0.0.1:0"},
        2,
        "swarmgrid: the endpoint tcp://127.0.0.1:0 has port 0, which is not a TCP port (1 to "
