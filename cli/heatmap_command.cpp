@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "analysis/query.h"
+#include "analysis/heatmap.h"
 #include "cli/commands.h"
 #include "render/render.h"
 

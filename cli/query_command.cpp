@@ -5,8 +5,9 @@
 #include <memory>
 #include <string>
 
-#include "analysis/query.h"
+#include "analysis/cells.h"
 #include "cli/commands.h"
+#include "render/render.h"
 
 namespace swarmgrid::cli {
 namespace {

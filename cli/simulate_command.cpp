@@ -1,6 +1,5 @@
 // `swarmgrid simulate`: one job (scenario, seed) run to its end, printed as one JSON object.
 
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -17,6 +16,7 @@
 
 #include "cli/commands.h"
 #include "cli/scenario_flags.h"
+#include "common/text.h"
 #include "sim/run.h"
 #include "spec/scenario_json.h"
 
@@ -43,10 +43,8 @@ void write_series(const std::string& path, const sim::Scenario& scenario,
   std::fputc('\n', f);
   // Shortest form that reads back to the same bits (as in the JSON): 0.1, not 0.10000000000000001.
   auto put = [f](double v, bool comma) {
-    char buf[32];
-    const auto res = std::to_chars(buf, buf + sizeof buf, v);
     if (comma) std::fputc(',', f);
-    std::fwrite(buf, 1, static_cast<std::size_t>(res.ptr - buf), f);
+    std::fputs(shortest_text(v).c_str(), f);
   };
   for (const sim::SeriesRow& row : rows) {
     // Rows fall on whole control periods; print t as the nearest double to k·0.1 s, so that

@@ -7,26 +7,11 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "common/text.h"
 #include "store/store.h"
 
 namespace swarmgrid::cli {
 namespace {
-
-std::string duration_text(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const auto s = static_cast<long long>(std::llround(seconds));
-  char buf[64];
-  if (s >= 86400) {
-    std::snprintf(buf, sizeof buf, "%lldd %02lldh", s / 86400, (s % 86400) / 3600);
-  } else if (s >= 3600) {
-    std::snprintf(buf, sizeof buf, "%lldh %02lldm", s / 3600, (s % 3600) / 60);
-  } else if (s >= 60) {
-    std::snprintf(buf, sizeof buf, "%lldm %02llds", s / 60, s % 60);
-  } else {
-    std::snprintf(buf, sizeof buf, "%llds", s);
-  }
-  return buf;
-}
 
 int run_status(const std::string& path) {
   Store store = Store::open_existing(path, false);

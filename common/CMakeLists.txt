@@ -1,6 +1,7 @@
 # The bottom layer, depending on nothing: exact decimals, text and time formatting, build info.
 set(SWARMGRID_COMMON_SOURCES
   decimal.cpp
+  text.cpp
   version.cpp
 )
 

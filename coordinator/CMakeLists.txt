@@ -2,4 +2,4 @@
 add_library(swarmgrid_coordinator STATIC coordinator.cpp progress.cpp writer.cpp zap.cpp)
 target_include_directories(swarmgrid_coordinator PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarmgrid_coordinator PUBLIC swarmgrid_proto swarmgrid_store Threads::Threads
-                                            PRIVATE swarmgrid_spec swarmgrid_sim)
+                                            PRIVATE swarmgrid_common swarmgrid_spec swarmgrid_sim)

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/text.h"
 #include "coordinator/progress.h"
 #include "coordinator/writer.h"
 #include "proto/endpoint.h"
@@ -141,7 +142,7 @@ class Scheduler {
   std::mt19937_64 rng_;
   uint64_t next_token_ = 0;
   Summary summary_;
-  int64_t done_at_open_ = 0;  // results the file held before this run
+  int64_t done_at_open_ = 0;                      // results the file held before this run
   std::vector<std::string> unreachable_;          // workers found gone while sending
   std::set<std::string> refused_;                 // identities already refused
   std::map<std::string, RateLimited> peer_logs_;  // by kind of line
@@ -532,16 +533,15 @@ Summary Scheduler::run(const std::atomic<int>& stop_requests) {
   }
 
   std::ostringstream line;
-  const char* ending = interrupted                       ? " interrupted"
+  const char* ending = interrupted                        ? " interrupted"
                        : summary_.exit_code == kExitError ? " stopped"
                                                           : " finished";
-  line << "coordinator: search " << spec_.name << ending
-       << ": " << summary_.done << "/" << summary_.total << " done, " << summary_.failed
-       << " failed; this run dispatched " << summary_.dispatched << " job(s), accepted "
-       << summary_.results << " result(s), dropped " << summary_.late_dropped
-       << " late or duplicate result(s), refused " << summary_.workers_refused
-       << " worker(s), lost " << summary_.workers_lost << " worker(s), in "
-       << Progress::duration_text(summary_.seconds);
+  line << "coordinator: search " << spec_.name << ending << ": " << summary_.done << "/"
+       << summary_.total << " done, " << summary_.failed << " failed; this run dispatched "
+       << summary_.dispatched << " job(s), accepted " << summary_.results << " result(s), dropped "
+       << summary_.late_dropped << " late or duplicate result(s), refused "
+       << summary_.workers_refused << " worker(s), lost " << summary_.workers_lost
+       << " worker(s), in " << duration_text(summary_.seconds);
   log_ << line.str() << std::endl;
   if (summary_.failed > 0 && !interrupted) {
     log_ << "coordinator: " << summary_.failed

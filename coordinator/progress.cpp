@@ -6,6 +6,8 @@
 #include <ostream>
 #include <sstream>
 
+#include "common/text.h"
+
 namespace swarmgrid::coordinator {
 
 Progress::Progress(std::ostream& out, bool bar, std::chrono::milliseconds line_every)
@@ -17,22 +19,6 @@ double Progress::rate() const {
       std::chrono::duration<double>(samples_.back().first - samples_.front().first).count();
   if (dt <= 0) return 0;
   return static_cast<double>(samples_.back().second - samples_.front().second) / dt;
-}
-
-std::string Progress::duration_text(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const auto s = static_cast<int64_t>(std::llround(seconds));
-  char buffer[32];
-  if (s < 60) {
-    std::snprintf(buffer, sizeof buffer, "%llds", static_cast<long long>(s));
-  } else if (s < 3600) {
-    std::snprintf(buffer, sizeof buffer, "%lldm %02llds", static_cast<long long>(s / 60),
-                  static_cast<long long>(s % 60));
-  } else {
-    std::snprintf(buffer, sizeof buffer, "%lldh %02lldm", static_cast<long long>(s / 3600),
-                  static_cast<long long>((s % 3600) / 60));
-  }
-  return buffer;
 }
 
 std::string Progress::text(const ProgressState& st) const {

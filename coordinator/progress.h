@@ -34,7 +34,6 @@ class Progress {
   // Results per second over the last kRateWindow (0 until there are two samples).
   double rate() const;
   // "3m 05s", "1h 02m", "?" when unknown.
-  static std::string duration_text(double seconds);
 
  private:
   std::string text(const ProgressState& state) const;

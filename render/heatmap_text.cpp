@@ -7,7 +7,7 @@
 #include <sstream>
 #include <string>
 
-#include "analysis/query.h"
+#include "analysis/heatmap.h"
 #include "render/render.h"
 
 namespace swarmgrid {

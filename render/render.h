@@ -1,19 +1,19 @@
 #pragma once
 
-// Cairo drawings shared by `swarmgrid render` and `swarmgrid report`: arena snapshots (robots as
-// coloured discs with a heading tick, bollards marked, the arena outline) and the heatmap of
-// ln(mean cost) with a colour bar and the diagonal vl2 = vr2. The file extension picks the
-// format: .png (raster) or .svg (vector).
+// Presentation, shared by the commands and `swarmgrid report`: arena snapshots (robots as
+// coloured discs with a heading tick, bollards marked, the arena outline), the heatmap of
+// ln(mean cost) with a colour bar and the diagonal vl2 = vr2, the validation line plots, and
+// the text renderings (tables, the terminal heatmap). A figure's file extension picks its
+// format: .png (raster) or .svg (vector). cairo stays inside render/ (canvas.h).
 
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "analysis/query.h"
+#include "analysis/heatmap.h"
+#include "analysis/table.h"
+#include "analysis/validation.h"
 #include "sim/world.h"
-
-// As cairo.h declares it; cairo stays a private dependency of swarmgrid_common.
-typedef struct _cairo cairo_t;
 
 namespace swarmgrid {
 
@@ -38,11 +38,6 @@ struct Rgb {
   double r = 0, g = 0, b = 0;
 };
 Rgb group_colour(int g);
-// Text anchored at (x, y): ax, ay in [0, 1] pick the point of the text's box that sits there.
-void text_at(cairo_t* cr, const std::string& s, double x, double y, double ax, double ay,
-             double size);
-// Round tick values (steps of 1, 2, 2.5 or 5 × 10^k) covering [lo, hi], about `target` of them.
-std::vector<double> nice_ticks(double lo, double hi, int target);
 // The viridis colour map at t in [0, 1] (the heatmaps' colours, on paper and on a terminal).
 Rgb viridis(double t);
 
@@ -69,8 +64,18 @@ void write_arena_panels(const std::vector<ArenaFrame>& frames, const std::string
 void write_heatmap_figure(const Heatmap& heatmap, const std::string& path, int width = 900,
                           int height = 760);
 
+// Mean ± std over trials of pc(t) (`pc`) or u(t) for every configuration of a validation
+// search: one panel per (groups, bollards), one line per robots-per-group value.
+void write_validation_figure(const std::vector<ValidationRow>& rows, bool pc,
+                             const std::string& path);
+
 // A coloured (ANSI 256-colour) terminal rendering of the heatmap with a legend.
 std::string heatmap_ansi(const Heatmap& heatmap);
+
+enum class Format { table, csv, json };
+// "table", "csv", "json"; throws std::invalid_argument otherwise.
+Format parse_format(const std::string& text);
+std::string format_table(const Table& table, Format format);
 
 // Lowercase extension including the dot (".png"), empty when none.
 std::string file_extension(const std::string& path);

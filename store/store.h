@@ -1,7 +1,9 @@
 #pragma once
 
-// The results store (DESIGN §5, issue 3 "The store"): one SQLite file per search, WAL mode,
-// schema version in PRAGMA user_version, documented table by table in docs/schema.md.
+// The results store: one SQLite file per search, WAL mode, schema version in PRAGMA
+// user_version. The format is defined in store/schema.cpp and documented table by table in
+// docs/schema.md. This header is the store's whole interface: no SQL is written outside
+// store/, and the typed reads at the end give analysis/ and report/ their rows.
 //
 // Threading: a Store owns one SQLite connection and is NOT thread-safe. Use each Store object
 // from one thread at a time (the coordinator's writer thread); other processes (status, query)
@@ -23,6 +25,10 @@
 #include "spec/spec.h"
 
 struct sqlite3;
+
+namespace swarmgrid::store_sql {
+struct HotStatements;
+}
 
 namespace swarmgrid {
 
@@ -131,7 +137,65 @@ struct SearchInfo {
   std::string name;
   nlohmann::json spec_json;
   int sim_version = 0;
+  int protocol_version = 0;  // when the file was created
+  std::string release;       // swarmgrid release that created the file
   double created_at = 0, updated_at = 0, finished_at = 0;  // unix seconds; 0 = not finished
+};
+
+// One result with its job's axis values (spec.fields() order).
+struct CellSample {
+  std::vector<Value> values;
+  double cost = 0, pc = 0;
+};
+
+// A job with its result, if it has one.
+struct JobResultRow {
+  int64_t id = 0;
+  std::vector<Value> values;  // spec.fields() order
+  int64_t seed = 0;
+  std::string state;
+  int64_t attempts = 0;
+  std::optional<std::string> error;
+  struct Result {
+    double cost = 0, d = 0, u = 0, pc = 0;
+    std::string groups_json;  // {"d": [...], "u": [...], "pc": [...]}
+    int64_t steps = 0;
+    double wall_seconds = 0;
+    std::string worker, worker_host;
+    int64_t sim_version = 0;
+  };
+  std::optional<Result> result;
+};
+
+// An axis held at one value (a heatmap's --fix).
+struct AxisPin {
+  const AxisField* field = nullptr;
+  Value value;
+};
+// The cost of one result at its (x, y) axis values.
+struct CostSample {
+  Value x, y;
+  double cost = 0;
+};
+
+// One coordinator run (provenance row).
+struct RunRow {
+  double started_at = 0;
+  std::optional<double> ended_at;        // unset for a run that was killed
+  std::optional<double> last_commit_at;  // its last committed result, if any
+  std::string compiler, cxx_flags, command_line;
+};
+
+// The final metrics of one result.
+struct ResultMetrics {
+  int64_t job_id = 0;
+  double cost = 0, d = 0, u = 0, pc = 0;
+};
+
+// One row of a job's time series.
+struct SeriesPoint {
+  int64_t job_id = 0;
+  double t = 0, d = 0, u = 0, pc = 0;
 };
 
 class Store {
@@ -194,14 +258,27 @@ class Store {
   // Axis columns of the jobs table in spec.fields() order.
   std::vector<std::string> axis_columns() const;
 
-  // The raw connection for read-only queries (analysis/query.cpp, tests).
-  sqlite3* db() const { return db_; }
+  // Typed reads. Every result with its axis values, ordered by the axis columns (the cells).
+  std::vector<CellSample> cell_samples();
+  // Every job by id, with its result; jobs without one only when `include_unfinished`.
+  std::vector<JobResultRow> job_results(bool include_unfinished);
+  // (x, y, cost) of every result whose pinned axes hold their pinned values, in the order
+  // SQLite scans them (the heatmap sums them in that order).
+  std::vector<CostSample> cost_samples(const AxisField& x, const AxisField& y,
+                                       const std::vector<AxisPin>& pins);
+  // Coordinator runs in order.
+  std::vector<RunRow> runs();
+  // The sum of the workers' wall_seconds over all results.
+  double simulated_seconds();
+  // Final metrics of every result, by job id.
+  std::vector<ResultMetrics> result_metrics();
+  // Every series row, by job id then time.
+  std::vector<SeriesPoint> series_points();
 
  private:
   Store() = default;
   void close_noexcept();
-  struct Statements;  // prepared statements of the hot paths (store.cpp)
-  std::unique_ptr<Statements> stmts_;
+  std::unique_ptr<store_sql::HotStatements> stmts_;  // the hot paths' (store/prepared.h)
   sqlite3* db_ = nullptr;
   int lock_fd_ = -1;
   std::string path_;
@@ -218,10 +295,5 @@ class Store {
 // this build's sim_version, per-group vectors of the spec's group count); otherwise one
 // sentence. The coordinator uses it to validate what a worker sent.
 std::string check_result(const Spec& spec, const Job& job, const sim::RunResult& run);
-
-// Seconds since the Unix epoch, with sub-second precision (the store's time unit).
-double unix_now();
-// A store time as "2026-12-13 16:30:47 UTC".
-std::string utc_text(double unix_seconds);
 
 }  // namespace swarmgrid

@@ -1,4 +1,5 @@
-#include "analysis/query.h"
+#include "analysis/cells.h"
+#include "analysis/heatmap.h"
 #include "render/render.h"
 
 #include <cairo.h>
@@ -10,6 +11,7 @@
 #include <map>
 #include <string>
 
+#include "sql.h"
 #include "test_util.h"
 
 namespace swarmgrid {
@@ -41,8 +43,9 @@ TEST(QueryCells, AgreesWithAHandWrittenSqlAggregate) {
                                                      "sem_cost", "min_cost", "mean_pc"}));
   ASSERT_EQ(cells.rows.size(), 24u);
   // The reference: plain SQL over the documented tables (sample variance by hand).
+  test::SqlFile sql(f.path);
   sqlite3_stmt* st = nullptr;
-  ASSERT_EQ(sqlite3_prepare_v2(f.store.db(), R"(
+  ASSERT_EQ(sqlite3_prepare_v2(sql.get(), R"(
       SELECT j.vl2, j.vr2, COUNT(*), AVG(r.cost), MIN(r.cost), AVG(r.pc),
              (SUM(r.cost * r.cost) - SUM(r.cost) * SUM(r.cost) / COUNT(*)) / (COUNT(*) - 1)
       FROM jobs j JOIN results r ON r.job_id = j.id

@@ -18,12 +18,15 @@
 #include <tuple>
 #include <vector>
 
-#include "analysis/query.h"
+#include "analysis/cells.h"
+#include "analysis/heatmap.h"
+#include "analysis/validation.h"
 #include "process.h"
 #include "render/render.h"
 #include "report/report.h"
 #include "sim/epuck.h"
 #include "sim/world.h"
+#include "sql.h"
 
 namespace swarmgrid {
 namespace {
@@ -207,7 +210,7 @@ TEST(Report, CellsCsvEqualsAnSqlAggregate) {
   EXPECT_EQ(csv[0], (std::vector<std::string>{"vl2", "vr2", "n", "mean_cost", "std_cost",
                                               "sem_cost", "min_cost", "mean_pc"}));
   Store store = Store::open_existing(dbs().grid, false);
-  const auto sql = sql_rows(store.db(), R"(
+  const auto sql = sql_rows(test::SqlFile(store.path()).get(), R"(
       SELECT j.vl2, j.vr2, COUNT(*), AVG(r.cost),
              SQRT((SUM(r.cost * r.cost) - SUM(r.cost) * SUM(r.cost) / COUNT(*)) / (COUNT(*) - 1)),
              MIN(r.cost), AVG(r.pc)
@@ -251,7 +254,7 @@ TEST(Report, BestCellRowWeighsThePaperCellByItsStandardError) {
   write_report(o);
   Store store = Store::open_existing(db, false);
   // Per cell: mean and standard error of the mean (sample std / √n), two-pass.
-  const auto stats = sql_rows(store.db(), R"(
+  const auto stats = sql_rows(test::SqlFile(store.path()).get(), R"(
       WITH c AS (SELECT j.vl2 AS x, r.cost AS cost FROM jobs j JOIN results r ON r.job_id = j.id),
            m AS (SELECT x, AVG(cost) AS mean, COUNT(*) AS n FROM c GROUP BY x)
       SELECT m.x, m.mean, SQRT(SUM((c.cost - m.mean) * (c.cost - m.mean)) / (m.n - 1) / m.n)
@@ -324,7 +327,7 @@ TEST(Report, ValidationCsvEqualsValuesRecomputedFromTheSeries) {
                   / (COUNT(*) - 1))
       FROM trial GROUP BY groups, robots_per_group, bollards
       ORDER BY groups, robots_per_group, bollards)";
-  const auto sql = sql_rows(store.db(), per_trial);
+  const auto sql = sql_rows(test::SqlFile(store.path()).get(), per_trial);
   ASSERT_EQ(sql.size(), 8u);
   for (size_t i = 0; i < sql.size(); ++i) {
     const auto& row = csv[i + 1];

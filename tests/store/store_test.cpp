@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "sql.h"
 #include "test_util.h"
 
 namespace swarmgrid {
@@ -58,15 +59,16 @@ TEST(Store, CreatesEveryJobRowWithAxisColumns) {
   EXPECT_EQ(c.pending, 8);
   EXPECT_EQ(store.pending_jobs().size(), 8u);
   EXPECT_EQ(store.axis_columns(), (std::vector<std::string>{"vl2", "vr2"}));
-  EXPECT_EQ(scalar(store.db(), "PRAGMA user_version"), kStoreSchemaVersion);
-  EXPECT_EQ(scalar(store.db(), "PRAGMA application_id"), kStoreApplicationId);
-  EXPECT_EQ(scalar(store.db(), "SELECT COUNT(*) FROM jobs WHERE vl2 = -0.7 AND vr2 = 0.5"), 2);
-  EXPECT_EQ(scalar(store.db(), "SELECT COUNT(*) FROM provenance WHERE event = 'create'"), 1);
+  test::SqlFile sql(store.path(), true);  // a second connection: what another process sees
+  EXPECT_EQ(scalar(sql.get(), "PRAGMA user_version"), kStoreSchemaVersion);
+  EXPECT_EQ(scalar(sql.get(), "PRAGMA application_id"), kStoreApplicationId);
+  EXPECT_EQ(scalar(sql.get(), "SELECT COUNT(*) FROM jobs WHERE vl2 = -0.7 AND vr2 = 0.5"), 2);
+  EXPECT_EQ(scalar(sql.get(), "SELECT COUNT(*) FROM provenance WHERE event = 'create'"), 1);
   for (const Job& job : store.jobs()) {
     EXPECT_EQ(store.job_id(job_key(store.spec(), job)), job.index);
   }
   EXPECT_EQ(store.job_id("nonsense"), -1);
-  sqlite3* db = store.db();
+  sqlite3* db = sql.get();
   sqlite3_stmt* st = nullptr;
   ASSERT_EQ(sqlite3_prepare_v2(db, "PRAGMA journal_mode", -1, &st, nullptr), SQLITE_OK);
   ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
@@ -95,8 +97,9 @@ TEST(Store, ResumeKeepsResultsAndRequeuesLeases) {
   EXPECT_EQ(c.pending, 6);
   EXPECT_EQ(c.leased, 0);
   EXPECT_EQ(store.pending_jobs().front(), 2);
-  EXPECT_EQ(scalar(store.db(), "SELECT COUNT(*) FROM provenance"), 2);
-  EXPECT_EQ(scalar(store.db(), "SELECT COUNT(*) FROM provenance WHERE ended_at IS NOT NULL"), 1);
+  test::SqlFile sql(store.path(), true);  // a second connection: what another process sees
+  EXPECT_EQ(scalar(sql.get(), "SELECT COUNT(*) FROM provenance"), 2);
+  EXPECT_EQ(scalar(sql.get(), "SELECT COUNT(*) FROM provenance WHERE ended_at IS NOT NULL"), 1);
 }
 
 TEST(Store, MoreSeedsExtendWithOnlyTheNewJobs) {
@@ -136,8 +139,9 @@ TEST(Store, MoreAxisValuesExtend) {
   Store store = Store::open_for_spec(path, parse_spec(j), test::test_provenance(), {}, &report);
   EXPECT_EQ(report.kind, OpenReport::extended);
   EXPECT_EQ(report.jobs_added, 4);
-  EXPECT_EQ(scalar(store.db(), "SELECT COUNT(*) FROM jobs WHERE vl2 = 0.0"), 4);
-  EXPECT_EQ(scalar(store.db(), "SELECT MIN(id) FROM jobs WHERE vl2 = 0.0"), 8);
+  test::SqlFile sql(store.path(), true);  // a second connection: what another process sees
+  EXPECT_EQ(scalar(sql.get(), "SELECT COUNT(*) FROM jobs WHERE vl2 = 0.0"), 4);
+  EXPECT_EQ(scalar(sql.get(), "SELECT MIN(id) FROM jobs WHERE vl2 = 0.0"), 8);
 }
 
 TEST(Store, RefusesAChangedSpecAndLeavesTheFileAlone) {
@@ -177,10 +181,11 @@ TEST(Store, AtMostOneResultPerJob) {
   BatchReport again = store.commit_results({r, test::run_job(store, 6), r});
   EXPECT_EQ(again.results_committed, 1);
   EXPECT_EQ(again.duplicate_results, (std::vector<int64_t>{5, 5}));
-  EXPECT_EQ(scalar(store.db(), "SELECT COUNT(*) FROM results"), 2);
+  test::SqlFile sql(store.path(), true);  // a second connection: what another process sees
+  EXPECT_EQ(scalar(sql.get(), "SELECT COUNT(*) FROM results"), 2);
   // The schema itself refuses a second row, whoever writes it.
   char* error = nullptr;
-  EXPECT_NE(sqlite3_exec(store.db(),
+  EXPECT_NE(sqlite3_exec(sql.get(),
                          "INSERT INTO results (job_id, cost, d, u, pc, groups_json, steps, seed, "
                          "wall_seconds, worker, worker_host, sim_version, run_id, committed_at) "
                          "SELECT job_id, cost, d, u, pc, groups_json, steps, seed, wall_seconds, "
@@ -199,7 +204,8 @@ TEST(Store, StoredResultIsBitIdenticalToTheRun) {
   const ResultRecord r = test::run_job(store, 3);
   store.commit_results({r});
   sqlite3_stmt* st = nullptr;
-  ASSERT_EQ(sqlite3_prepare_v2(store.db(),
+  test::SqlFile sql(store.path(), true);  // a second connection: what another process sees
+  ASSERT_EQ(sqlite3_prepare_v2(sql.get(),
                                "SELECT cost, d, u, pc, groups_json, seed, steps FROM "
                                "results WHERE job_id = 3",
                                -1, &st, nullptr),
@@ -246,17 +252,18 @@ TEST(Store, ABatchIsAllOrNothing) {
   EXPECT_THROW(store.commit(batch), std::invalid_argument);
   // A failure inside SQLite (here: a worker row violating NOT NULL through a trigger we add)
   // rolls the whole transaction back too.
-  ASSERT_EQ(sqlite3_exec(store.db(),
-                         "CREATE TEMP TRIGGER boom BEFORE INSERT ON workers BEGIN "
+  test::SqlFile sql(store.path(), true);  // a second connection: what another process sees
+  ASSERT_EQ(sqlite3_exec(sql.get(),
+                         "CREATE TRIGGER boom BEFORE INSERT ON workers BEGIN "
                          "SELECT RAISE(ABORT, 'boom'); END",
                          nullptr, nullptr, nullptr),
             SQLITE_OK);
   batch.results.pop_back();
   batch.workers.push_back({"w1", "host", 2, 1, 1, 0});
   EXPECT_THROW(store.commit(batch), std::runtime_error);
-  EXPECT_EQ(scalar(store.db(), "SELECT COUNT(*) FROM results"), 0);
+  EXPECT_EQ(scalar(sql.get(), "SELECT COUNT(*) FROM results"), 0);
   EXPECT_EQ(store.counts().pending, 8);
-  ASSERT_EQ(sqlite3_exec(store.db(), "DROP TRIGGER boom", nullptr, nullptr, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(sql.get(), "DROP TRIGGER boom", nullptr, nullptr, nullptr), SQLITE_OK);
   const BatchReport ok = store.commit(batch);
   EXPECT_EQ(ok.results_committed, 1);
   EXPECT_EQ(store.counts().leased, 1);
@@ -385,14 +392,16 @@ TEST(Store, SeriesOnlyWhenTheSpecAsks) {
     ResultRecord r = test::run_job(store, 0);
     r.run.series.push_back({0.0, 1, 2, 0.5, {0.5}});  // even if a worker sends rows
     store.commit_results({r});
-    EXPECT_EQ(scalar(store.db(), "SELECT COUNT(*) FROM series"), 0);
+    test::SqlFile sql(store.path(), true);  // a second connection: what another process sees
+    EXPECT_EQ(scalar(sql.get(), "SELECT COUNT(*) FROM series"), 0);
   }
   Store store = Store::open_for_spec(dir.file("series.db"), load_preset("test-series"),
                                      test::test_provenance());
   test::fill(store);
+  test::SqlFile sql(store.path(), true);
   // 20 s every 5 s, t = 0 included: 5 rows per job.
-  EXPECT_EQ(scalar(store.db(), "SELECT COUNT(*) FROM series"), 5 * store.counts().total);
-  EXPECT_EQ(scalar(store.db(), "SELECT COUNT(DISTINCT t) FROM series"), 5);
+  EXPECT_EQ(scalar(sql.get(), "SELECT COUNT(*) FROM series"), 5 * store.counts().total);
+  EXPECT_EQ(scalar(sql.get(), "SELECT COUNT(DISTINCT t) FROM series"), 5);
 }
 
 TEST(Store, ProvenanceAndStatusFacts) {
@@ -411,7 +420,8 @@ TEST(Store, ProvenanceAndStatusFacts) {
   EXPECT_GT(info.finished_at, 0);
   EXPECT_EQ(info.spec_json["name"], "test-tiny");
   sqlite3_stmt* st = nullptr;
-  ASSERT_EQ(sqlite3_prepare_v2(store.db(),
+  test::SqlFile sql(store.path(), true);  // a second connection: what another process sees
+  ASSERT_EQ(sqlite3_prepare_v2(sql.get(),
                                "SELECT command_line, compiler, cxx_flags, swarmgrid_release, "
                                "ended_at IS NOT NULL FROM provenance",
                                -1, &st, nullptr),

@@ -9,8 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "analysis/query.h"
+#include "analysis/cells.h"
 #include "process.h"
+#include "render/render.h"
 #include "test_util.h"
 
 namespace swarmgrid {

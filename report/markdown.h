@@ -1,0 +1,41 @@
+#pragma once
+
+// report.md, section by section, from what write_report gathered (internal to report/).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/paper.h"
+#include "analysis/validation.h"
+#include "report/options.h"
+#include "store/store.h"
+
+namespace swarmgrid {
+
+// What report.md says about one database.
+struct DbSummary {
+  std::string path, name, description, release;
+  int sim_version = 0, protocol_version = 0;
+  Counts counts;
+  int runs = 0;
+  double created_at = 0, finished_at = 0;
+  double wall = 0;         // sum over coordinator runs of their durations, s
+  double sim_seconds = 0;  // sum of results.wall_seconds
+  std::string compiler, flags, command_line;
+  std::vector<WorkerRow> workers;
+  nlohmann::json spec_json;
+};
+DbSummary summarize(Store& store);
+
+// Everything the report found; unset parts were not in the databases.
+struct ReportFindings {
+  std::optional<DbSummary> grid, validation;
+  std::optional<GridFacts> grid_facts;
+  std::vector<ValidationRow> validation_rows;
+};
+
+std::string report_markdown(const ReportOptions& options, const ReportFindings& findings,
+                            const std::string& notes);
+
+}  // namespace swarmgrid

@@ -1,0 +1,189 @@
+// Writing a store: one transaction per batch of lease changes, results and worker sightings,
+// and the check of a result before it is accepted.
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "common/text.h"
+#include "sim/version.h"
+#include "store/prepared.h"
+#include "store/schema.h"
+#include "store/statement.h"
+#include "store/store.h"
+
+namespace swarmgrid {
+namespace {
+
+using nlohmann::json;
+using namespace store_sql;
+
+bool finite_all(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+json groups_json(const sim::Snapshot& s) {
+  return json{{"d", s.d_groups}, {"u", s.u_groups}, {"pc", s.pc_groups}};
+}
+
+}  // namespace
+
+std::string check_result(const Spec& spec, const Job& job, const sim::RunResult& run) {
+  const sim::Snapshot& f = run.final;
+  if (!std::isfinite(run.cost) || !std::isfinite(f.d) || !std::isfinite(f.u) ||
+      !std::isfinite(f.pc) || !finite_all(f.d_groups) || !finite_all(f.u_groups) ||
+      !finite_all(f.pc_groups)) {
+    return "the result of job " + std::to_string(job.index) + " has a non-finite metric.";
+  }
+  for (const sim::SeriesRow& row : run.series) {
+    if (!std::isfinite(row.t) || !std::isfinite(row.d) || !std::isfinite(row.u) ||
+        !std::isfinite(row.pc) || !finite_all(row.pc_groups)) {
+      return "the time series of job " + std::to_string(job.index) + " has a non-finite value.";
+    }
+  }
+  if (run.seed != job.seed) {
+    return "the result of job " + std::to_string(job.index) + " is for seed " +
+           std::to_string(run.seed) + ", not " + std::to_string(job.seed) + ".";
+  }
+  if (run.sim_version != sim::kSimVersion) {
+    return "the result of job " + std::to_string(job.index) + " comes from sim_version " +
+           std::to_string(run.sim_version) + ", not " + std::to_string(sim::kSimVersion) + ".";
+  }
+  const sim::Scenario scenario = job_scenario(spec, job);
+  if (run.steps != scenario.steps()) {
+    return "the result of job " + std::to_string(job.index) + " ran " + std::to_string(run.steps) +
+           " steps, not " + std::to_string(scenario.steps()) + ".";
+  }
+  const auto groups = static_cast<size_t>(scenario.groups);
+  if (f.pc_groups.size() != groups || (!f.d_groups.empty() && f.d_groups.size() != groups) ||
+      (!f.u_groups.empty() && f.u_groups.size() != groups)) {
+    return "the result of job " + std::to_string(job.index) + " has per-group values for " +
+           std::to_string(f.pc_groups.size()) + " groups, not " + std::to_string(groups) + ".";
+  }
+  return {};
+}
+
+int64_t Store::requeue_leased() {
+  if (!writable_) throw std::logic_error("requeue_leased on a read-only store");
+  exec(db_, kRequeueLeasedSql);
+  return sqlite3_changes(db_);
+}
+
+int64_t Store::retry_failed() {
+  if (!writable_) throw std::logic_error("retry_failed on a read-only store");
+  Transaction tx(db_);
+  exec(db_, "UPDATE jobs SET state = 'pending', attempts = 0 WHERE state = 'failed'");
+  const int64_t n = sqlite3_changes(db_);
+  if (n > 0) exec(db_, "UPDATE searches SET finished_at = NULL WHERE id = 1");
+  tx.commit();
+  return n;
+}
+
+BatchReport Store::commit(const Batch& batch) {
+  if (!writable_ || !stmts_) throw std::logic_error("commit on a read-only store");
+  BatchReport report;
+  if (batch.empty()) return report;
+  const auto njobs = static_cast<int64_t>(jobs_.size());
+  auto check_id = [&](int64_t id) {
+    if (id < 0 || id >= njobs) {
+      throw std::invalid_argument("job " + std::to_string(id) + " is not a job of search \"" +
+                                  spec_.name + "\".");
+    }
+  };
+  // Validate everything first: a bad item must not leave half a batch behind (the transaction
+  // would roll it back anyway; this keeps the message clear).
+  for (const JobUpdate& u : batch.updates) check_id(u.job_id);
+  for (const ResultRecord& r : batch.results) {
+    check_id(r.job_id);
+    const sim::Snapshot& f = r.run.final;
+    if (!std::isfinite(r.run.cost) || !std::isfinite(f.d) || !std::isfinite(f.u) ||
+        !std::isfinite(f.pc) || !finite_all(f.d_groups) || !finite_all(f.u_groups) ||
+        !finite_all(f.pc_groups) || !std::isfinite(r.wall_seconds)) {
+      throw std::invalid_argument("the result of job " + std::to_string(r.job_id) +
+                                  " has a non-finite metric.");
+    }
+  }
+  const double now = unix_now();
+  HotStatements& st = *stmts_;
+  Transaction tx(db_);
+  for (const JobUpdate& u : batch.updates) {
+    switch (u.kind) {
+      case JobUpdate::lease:
+        st.lease.bind(1, u.text).bind(2, now).bind(3, u.job_id).run();
+        break;
+      case JobUpdate::release:
+        st.release.bind(1, u.job_id).run();
+        break;
+      case JobUpdate::error: {
+        st.error.bind(1, u.text).bind(2, options_.max_attempts).bind(3, u.job_id);
+        if (st.error.step() && st.error.col_text(0) == "failed") {
+          report.newly_failed.push_back(u.job_id);
+        }
+        st.error.reset();
+        break;
+      }
+    }
+  }
+  for (const ResultRecord& r : batch.results) {
+    st.insert_result.bind(1, r.job_id).bind(2, r.run.cost).bind(3, r.run.final.d);
+    st.insert_result.bind(4, r.run.final.u).bind(5, r.run.final.pc);
+    st.insert_result.bind(6, groups_json(r.run.final).dump());
+    st.insert_result.bind(7, r.run.steps).bind(8, static_cast<int64_t>(r.run.seed));
+    st.insert_result.bind(9, r.wall_seconds).bind(10, r.worker).bind(11, r.worker_host);
+    st.insert_result.bind(12, r.run.sim_version).bind(13, run_id_).bind(14, now);
+    st.insert_result.run();
+    if (sqlite3_changes(db_) == 0) {
+      report.duplicate_results.push_back(r.job_id);
+      continue;
+    }
+    ++report.results_committed;
+    st.mark_done.bind(1, r.job_id).run();
+    if (spec_.series_every > 0) {
+      for (const sim::SeriesRow& row : r.run.series) {
+        st.insert_series.bind(1, r.job_id).bind(2, row.t).bind(3, row.d).bind(4, row.u);
+        st.insert_series.bind(5, row.pc).bind(6, json(row.pc_groups).dump());
+        st.insert_series.run();
+      }
+    }
+  }
+  for (const WorkerSeen& w : batch.workers) {
+    st.upsert_worker.bind(1, w.id).bind(2, w.host).bind(3, w.threads).bind(4, w.sim_version);
+    st.upsert_worker.bind(5, w.protocol_version).bind(6, w.last_seen > 0 ? w.last_seen : now);
+    st.upsert_worker.run();
+  }
+  st.touch.bind(1, now).run();
+  tx.commit();
+  return report;
+}
+
+void Store::lease(int64_t job_id, const std::string& holder) {
+  Batch b;
+  b.updates.push_back({JobUpdate::lease, job_id, holder});
+  commit(b);
+}
+
+void Store::release(int64_t job_id) {
+  Batch b;
+  b.updates.push_back({JobUpdate::release, job_id, {}});
+  commit(b);
+}
+
+bool Store::report_error(int64_t job_id, const std::string& error) {
+  Batch b;
+  b.updates.push_back({JobUpdate::error, job_id, error});
+  return !commit(b).newly_failed.empty();
+}
+
+BatchReport Store::commit_results(const std::vector<ResultRecord>& results) {
+  Batch b;
+  b.results = results;
+  return commit(b);
+}
+
+void Store::record_workers(const std::vector<WorkerSeen>& workers) {
+  Batch b;
+  b.workers = workers;
+  commit(b);
+}
+
+}  // namespace swarmgrid
