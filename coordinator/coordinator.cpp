@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/text.h"
 #include "coordinator/progress.h"
 #include "coordinator/result_check.h"
 #include "coordinator/writer.h"
@@ -642,7 +643,7 @@ Summary Scheduler::run(const std::atomic<int>& stop_requests) {
        << summary_.dispatched << " job(s), accepted " << summary_.results << " result(s), dropped "
        << summary_.late_dropped << " late or duplicate result(s), refused "
        << summary_.workers_refused << " worker(s), lost " << summary_.workers_lost
-       << " worker(s), in " << Progress::duration_text(summary_.seconds);
+       << " worker(s), in " << duration_text(summary_.seconds);
   log_ << line.str() << std::endl;
   if (summary_.failed > 0 && !interrupted) {
     log_ << "coordinator: " << summary_.failed
