@@ -18,13 +18,19 @@ double resolve_fixed(double& x, double& y, const Disc& bollard, double robot_rad
 // Contacts of one physics sub-step: one pass over pairs i < j in index order, then each robot
 // against the bollards, then walls (centres clamped into [r, W - r]).
 //
-// The fast path keeps a list of candidate pairs closer than 2r + margin, processed in the same
-// (i, j) order with the same arithmetic as all-pairs, so it is bit-identical. Each robot carries
-// a bound on how far it is from where it was when the list was built (its net displacement,
-// plus the corrections it receives during the pass). While the two largest bounds sum to less
-// than the margin no unlisted pair can touch; otherwise the list is rebuilt, or, when the bound
-// was broken during the pass itself, the sub-step's pair pass is redone all-pairs from saved
-// positions.
+// The fast path keeps a list of candidate pairs closer than 2r + margin. Each robot carries a
+// bound on how far it is from where it was when the list was built (its net displacement, plus
+// the corrections it receives during the pass). While the bounds leave the margin unused no
+// unlisted pair can touch; otherwise the list is rebuilt, or, when the bound was broken during
+// the pass itself, the sub-step's pair pass is redone all-pairs from saved positions.
+//
+// The listed pairs are not run in (i, j) order but by dependency level: a pair's level is one
+// more than that of the latest earlier pair (in (i, j) order) that shares a robot with it. Each
+// pair then reads exactly the positions it reads in the (i, j) pass, because the pairs run
+// before it on its robots are the same ones in the same order; pairs of one level share no
+// robot, so their square roots and divisions run side by side (two per SSE2 instruction)
+// instead of one after another. A non-overlapping pair leaves its robots' positions untouched
+// bit for bit (selected, not added as zero), so the result equals the (i, j) pass exactly.
 class ContactSolver {
  public:
   static constexpr double kMargin = 4.0;  // cm of slack in the candidate list
@@ -39,12 +45,22 @@ class ContactSolver {
  private:
   void all_pairs(std::span<double> x, std::span<double> y);
   bool build_list(std::span<const double> x, std::span<const double> y);
+  void schedule_levels();
+  // The listed pairs, level by level; returns whether any pair overlapped.
+  bool listed_pairs(double* x, double* y);
 
   int n_ = 0;
   double arena_ = 0, radius_ = 0;
   bool list_valid_ = false;
-  std::vector<uint64_t> pair_key_;  // candidate pairs as i << 32 | j, sorted: the (i, j) order
   size_t pair_count_ = 0;
+  // Candidate pairs in (i, j) order: robot i's partners j > i, ascending, are
+  // partner_[first_[i] .. first_[i + 1]).
+  std::vector<uint32_t> first_, partner_;
+  // The same pairs by dependency level: level k is [level_start_[k], level_start_[k + 1]).
+  std::vector<uint32_t> run_i_, run_j_, level_start_;
+  size_t levels_ = 0;
+  std::vector<uint32_t> swept_i_, swept_j_;  // pairs as the sweep finds them (i < j)
+  std::vector<uint32_t> robot_level_, pair_level_;
   std::vector<uint32_t> by_x_;             // robots sorted by x for the sweep, kept across builds
   std::vector<double> built_x_, built_y_;  // positions at the last build
   std::vector<double> saved_x_, saved_y_;  // positions before the pass, for the fallback
