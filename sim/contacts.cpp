@@ -113,7 +113,15 @@ bool ContactSolver::build_list(std::span<const double> x, std::span<const double
   // Place each pair in its robot's bucket (robot_level_ serves as the fill cursor here).
   for (int i = 0; i < n_; ++i) robot_level_[i] = first_[i];
   for (size_t k = 0; k < pair_count_; ++k) partner_[robot_level_[swept_i_[k]]++] = swept_j_[k];
-  for (int i = 0; i < n_; ++i) std::sort(&partner_[first_[i]], &partner_[first_[i + 1]]);
+  for (int i = 0; i < n_; ++i) {  // a robot has a few partners: insertion sort
+    uint32_t* p = partner_.data();
+    for (uint32_t a = first_[i] + 1; a < first_[i + 1]; ++a) {
+      const uint32_t v = p[a];
+      uint32_t b = a;
+      for (; b > first_[i] && p[b - 1] > v; --b) p[b] = p[b - 1];
+      p[b] = v;
+    }
+  }
   schedule_levels();
   std::copy(x.begin(), x.end(), built_x_.begin());
   std::copy(y.begin(), y.end(), built_y_.begin());
@@ -244,9 +252,9 @@ void ContactSolver::solve(std::span<double> x, std::span<double> y, std::span<co
       }
     }
     double largest = std::sqrt(largest2) * kBoundSlack;
-    // Rebuild at half the margin, leaving the other half for this pass's corrections, so that
-    // the all-pairs fallback stays rare.
-    if (!list_valid_ || 4 * largest >= kMargin) {
+    // Rebuild at two thirds of the margin, leaving a third for this pass's corrections (more
+    // than they use outside jams), so that the all-pairs fallback stays rare.
+    if (!list_valid_ || 3 * largest >= kMargin) {
       list_valid_ = build_list(x, y);
       largest = 0;
       ++counters.pair_list_rebuilds;

@@ -10,7 +10,7 @@ inline constexpr double kWheelSeparation = 5.1;  // distance between the wheels
 inline constexpr double kMaxWheelSpeed = 12.8;   // cm/s, the value normalised commands scale to
 inline constexpr double kControlPeriod = 0.1;    // s
 inline constexpr double kControlStepsPerSecond = 10.0;  // 1 / kControlPeriod, exactly
-inline constexpr int kPhysicsSubsteps = 10;      // physics at 100 Hz
+inline constexpr int kPhysicsSubsteps = 10;             // physics at 100 Hz
 inline constexpr double kPhysicsDt = kControlPeriod / kPhysicsSubsteps;
 
 // Camera: 60 pixels over a 60 degree field of view; the sensor reads the two central ones.

@@ -39,6 +39,16 @@ Beam::Beam(double fp) : footprint(fp) {
   const double beta = fp > 0 ? -epuck::kPixelRightAngle + fp * epuck::kPixelPitch : 0.0;
   sin_beta = trig::sin(beta) * (1 + 1e-6) + 1e-12;
   one_minus_sin_beta = 1 - sin_beta;
+  // The same expressions as in draw_disc, so that the edges are the same doubles.
+  const double w = footprint * epuck::kPixelPitch;
+  const double edges[4] = {epuck::kPixelRightAngle - w, epuck::kPixelRightAngle + w,
+                           epuck::kPixelLeftAngle - w, epuck::kPixelLeftAngle + w};
+  for (int e = 0; e < 4; ++e) {
+    edge[e] = edges[e];
+    double sn, cs;
+    trig::sincos(edges[e], sn, cs);
+    tan_edge[e] = sn / cs;  // a few ulp off tan(edge): far inside draw_disc_fast's tolerance
+  }
 }
 
 void draw_disc(PixelHit& right, PixelHit& left, const Beam& beam, double along, double lateral,
@@ -64,6 +74,63 @@ void draw_disc(PixelHit& right, PixelHit& left, const Beam& beam, double along, 
     keep_nearer(left, d, index, group);
 }
 
+namespace {
+
+// Which side of edge E the span [φ − half, φ + half] of draw_disc lies on, without atan, for a
+// disc ahead of the camera (along > 0, |lateral| ≤ along, d ≥ R, so φ ∈ [−π/4, π/4] and
+// half = atan(R/d) ∈ (0, π/4]). With t = tan E, tan(φ − E) = (l − a·t)/(a + l·t) and
+// tan(half) = R/d, so, tan being increasing on (−π/2, π/2):
+//   φ − half < E  ⟺  R·(a + l·t) − (l − a·t)·d > 0,
+//   φ + half > E  ⟺  (l − a·t)·d + R·(a + l·t) > 0.
+// Each value divided by d·(a + l·t) is a difference of tangents; the angles lie in
+// (−1.05, π/4], where tan' ≤ 4, so the angles differ by at least a quarter of that. Only when
+// the value is below kTol·d·(a + l·t) (angles within about 2.5e-12 rad, more than 100 times the
+// few 1e-16 rad by which draw_disc's own atan and rounding can err, and far above the rounding
+// here) is the side left undecided.
+constexpr double kTol = 1e-11;
+enum class Side { yes, no, unsure };
+inline Side decided(double value, double scale) {
+  return value > scale ? Side::yes : value < -scale ? Side::no : Side::unsure;
+}
+
+inline bool would_keep(const PixelHit& hit, double d, int index) {
+  return hit.index < 0 || d < hit.distance || (d == hit.distance && index < hit.index);
+}
+
+}  // namespace
+
+void draw_disc_fast(PixelHit& right, PixelHit& left, const Beam& beam, double along, double lateral,
+                    double radius, int index, int group) {
+  const double d2 = along * along + lateral * lateral;
+  if (d2 == 0) return;
+  const double d = std::sqrt(d2);
+  const bool right_open = would_keep(right, d, index), left_open = would_keep(left, d, index);
+  if (!right_open && !left_open) return;  // nearer discs hold both pixels: nothing can change
+  if (beam.footprint == 0 || !(along > 0) || std::fabs(lateral) > along || d < radius) {
+    draw_disc(right, left, beam, along, lateral, radius, index, group);
+    return;
+  }
+  bool drawn[2] = {false, false};
+  const bool open[2] = {right_open, left_open};
+  for (int p = 0; p < 2; ++p) {
+    if (!open[p]) continue;
+    // Pixel p is drawn when the span's low end is below its upper edge and the span's high
+    // end above its lower edge.
+    const double t_lo = beam.tan_edge[2 * p], t_hi = beam.tan_edge[2 * p + 1];
+    const double den_hi = along + lateral * t_hi, den_lo = along + lateral * t_lo;
+    const Side below = decided(radius * den_hi - (lateral - along * t_hi) * d, kTol * d * den_hi);
+    const Side above = decided((lateral - along * t_lo) * d + radius * den_lo, kTol * d * den_lo);
+    if (below == Side::no || above == Side::no) continue;
+    if (below == Side::unsure || above == Side::unsure) {
+      draw_disc(right, left, beam, along, lateral, radius, index, group);
+      return;
+    }
+    drawn[p] = true;
+  }
+  if (drawn[0]) keep_nearer(right, d, index, group);
+  if (drawn[1]) keep_nearer(left, d, index, group);
+}
+
 int classify(const PixelHit& right, const PixelHit& left, int own_group) {
   if ((right.index >= 0 && right.group == own_group) ||
       (left.index >= 0 && left.group == own_group))
@@ -80,41 +147,33 @@ struct Sensor::Query {
   std::span<const int8_t> groups;
 };
 
-void Slabs::init(int robots, double arena, double target_width) {
+void Slabs::init(int robots, double arena, double target_width, double target_cell) {
   count = std::max(1, std::min(4096, static_cast<int>(arena / target_width)));
   width = arena / count;
   inv_width = 1.0 / width;
-  start.assign(static_cast<size_t>(count) + 1, 0);
+  cells = std::max(1, std::min(65536, static_cast<int>(arena / target_cell)));
+  cell = arena / cells;
+  inv_cell = 1.0 / cell;
+  start.assign(static_cast<size_t>(count) * cells + 1, 0);
+  fill.assign(start.size(), 0);
   robot.resize(robots);
   std::iota(robot.begin(), robot.end(), 0u);
-  key.assign(robots, 0.0);
-  slab_of_robot.assign(robots, 0);
+  cell_of_robot.assign(robots, 0);
 }
 
-// Robots move little in a period, so last period's order is nearly right: one insertion sort
-// by (slab, key) over the whole array is nearly linear.
+// A counting sort by (slab, cell); robots of one cell stay in index order.
 void Slabs::bin(std::span<const double> across, std::span<const double> along) {
   const size_t n = robot.size();
-  for (size_t i = 0; i < n; ++i)
-    slab_of_robot[i] =
-        static_cast<uint32_t>(std::clamp(static_cast<int>(across[i] * inv_width), 0, count - 1));
-  for (size_t m = 0; m < n; ++m) key[m] = along[robot[m]];
-  for (size_t a = 1; a < n; ++a) {
-    const uint32_t r = robot[a], slab = slab_of_robot[r];
-    const double v = key[a];
-    size_t b = a;
-    for (; b > 0; --b) {
-      const uint32_t prev = slab_of_robot[robot[b - 1]];
-      if (prev < slab || (prev == slab && key[b - 1] <= v)) break;
-      robot[b] = robot[b - 1];
-      key[b] = key[b - 1];
-    }
-    robot[b] = r;
-    key[b] = v;
-  }
   std::fill(start.begin(), start.end(), 0u);
-  for (size_t i = 0; i < n; ++i) ++start[slab_of_robot[i] + 1];
+  for (size_t i = 0; i < n; ++i) {
+    const int slab = std::clamp(static_cast<int>(across[i] * inv_width), 0, count - 1);
+    const int c = std::clamp(static_cast<int>(along[i] * inv_cell), 0, cells - 1);
+    cell_of_robot[i] = static_cast<uint32_t>(slab * cells + c);
+    ++start[cell_of_robot[i] + 1];
+  }
   for (size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
+  std::copy(start.begin(), start.end(), fill.begin());
+  for (size_t i = 0; i < n; ++i) robot[fill[cell_of_robot[i]]++] = static_cast<uint32_t>(i);
 }
 
 void Sensor::init(int robots, double arena, double robot_radius, double footprint) {
@@ -122,8 +181,8 @@ void Sensor::init(int robots, double arena, double robot_radius, double footprin
   arena_ = arena;
   radius_ = robot_radius;
   beam_ = Beam(footprint);
-  columns_.init(robots, arena, 8 * robot_radius);
-  rows_.init(robots, arena, 8 * robot_radius);
+  columns_.init(robots, arena, 8 * robot_radius, 2 * robot_radius);
+  rows_.init(robots, arena, 8 * robot_radius, 2 * robot_radius);
 }
 
 int Sensor::sense_one_all(const Query& q, std::span<const Disc> bollards,
@@ -170,9 +229,11 @@ int Sensor::sense_one_slabs(const Query& q, std::span<const Disc> bollards,
   // Along-bounds of region points whose u-offset from the camera, measured in the direction of
   // travel, is e: |l| ≤ h(a) gives a ∈ [(e − h·t')/|hu|, (e + h·t')/|hu|], t' = |hw|; solved
   // for h(a) at the bound itself (h is linear in |a|; 1 − k·t > 0). Slack covers rounding.
+  // Multiplying by the rounded reciprocals errs by a few ulp, far inside the slack.
+  const double inv_minus = 1 / (1 - k * t), inv_plus = 1 / (1 + k * t);
   auto far_along = [&](double e) {
     const double num = e * inv_hu + r1 * t;  // the root of each branch of |a|; take the larger
-    return std::max(num / (1 - k * t), num / (1 + k * t)) * (1 + 1e-9) + 1e-9;
+    return std::max(num * inv_minus, num * inv_plus) * (1 + 1e-9) + 1e-9;
   };
   // Discs just behind the camera (along > −r) can lie in the slab before the camera's.
   const double behind = radius_ + r1 + k * radius_;
@@ -190,12 +251,14 @@ int Sensor::sense_one_slabs(const Query& q, std::span<const Disc> bollards,
       break;  // every unseen candidate is at least a_lo away: none can be nearer
     const double wa = cw + a_lo * hw, wb = cw + a_hi * hw, spread = h * abs_hu * (1 + 1e-9) + 1e-9;
     const double w_lo = std::min(wa, wb) - spread, w_hi = std::max(wa, wb) + spread;
-    const uint32_t end = slabs.start[slab + 1];
-    // First robot of the slab with w ≥ w_lo (binary search: slabs can hold whole clusters).
-    const double* keys = slabs.key.data();
-    const uint32_t first =
-        static_cast<uint32_t>(std::lower_bound(keys + slabs.start[slab], keys + end, w_lo) - keys);
-    for (uint32_t m = first; m < end && keys[m] <= w_hi; ++m) {
+    // The robots of the cells that hold [w_lo, w_hi]: one contiguous run (a superset; the
+    // prefilter below rejects the rest).
+    const double last_cell = slabs.cells - 1;
+    const int c_lo = static_cast<int>(std::clamp(w_lo * slabs.inv_cell, 0.0, last_cell));
+    const int c_hi = static_cast<int>(std::clamp(w_hi * slabs.inv_cell, 0.0, last_cell));
+    const uint32_t* cell_start = slabs.start.data() + static_cast<size_t>(slab) * slabs.cells;
+    const uint32_t end = cell_start[c_hi + 1];
+    for (uint32_t m = cell_start[c_lo]; m < end; ++m) {
       const int j = static_cast<int>(slabs.robot[m]);
       if (j == q.robot) continue;
       const CameraFrame f = to_camera(q.x[j], q.y[j], q.cx, q.cy, q.c, q.s);
@@ -207,7 +270,7 @@ int Sensor::sense_one_slabs(const Query& q, std::span<const Disc> bollards,
         if (d > right.distance && d > left.distance) continue;
       }
       ++counters.sensor_exact_tests;
-      draw_disc(right, left, beam_, f.along, f.lateral, radius_, j, q.groups[j]);
+      draw_disc_fast(right, left, beam_, f.along, f.lateral, radius_, j, q.groups[j]);
     }
   }
   return classify(right, left, q.group);

@@ -24,6 +24,9 @@ struct Beam {
   // Conservative prefilter constants: a disc that can be drawn on either pixel has its centre
   // within lateral distance (R + d·sin β) of the heading line, β the outermost pixel edge.
   double sin_beta = 0, one_minus_sin_beta = 1;
+  // The pixels' footprint edges as draw_disc computes them (right pixel: [0] < [1], left
+  // pixel: [2] < [3]), and their tangents, for draw_disc_fast.
+  double edge[4] = {0, 0, 0, 0}, tan_edge[4] = {0, 0, 0, 0};
   explicit Beam(double fp = 1.0);
 };
 
@@ -31,20 +34,27 @@ struct Beam {
 // (ties: lower index). `along`/`lateral` are its centre in the camera frame.
 void draw_disc(PixelHit& right, PixelHit& left, const Beam& beam, double along, double lateral,
                double radius, int index, int group);
+// The same result as draw_disc, mostly without atan: a pixel that the disc could not change is
+// skipped, and an edge the disc's span clearly misses or clearly crosses is decided by comparing
+// tangents; only a span within 1e-12 rad of an edge is decided by draw_disc itself.
+void draw_disc_fast(PixelHit& right, PixelHit& left, const Beam& beam, double along, double lateral,
+                    double radius, int index, int group);
 int classify(const PixelHit& right, const PixelHit& left, int own_group);
 
 // Robots binned into parallel slabs of the arena (columns across x, or rows across y), each
-// slab's robots sorted by the other coordinate. A ray mostly along x crosses the columns one
-// after another and meets, in each, only the robots of one short interval of y.
+// slab cut into short cells along the other coordinate. A ray mostly along x crosses the
+// columns one after another and meets, in each, only the robots of one short interval of y:
+// the robots of a run of consecutive cells, which are stored contiguously.
 struct Slabs {
-  int count = 0;
-  double width = 0, inv_width = 0;
-  std::vector<uint32_t> start;  // robots of slab k: [start[k], start[k + 1])
-  std::vector<uint32_t> robot;  // robot indices, by slab, then by the other coordinate
-  std::vector<double> key;      // the other coordinate, in the same order
-  std::vector<uint32_t> slab_of_robot;
-  void init(int robots, double arena, double target_width);
-  // `across`: the coordinate that picks the slab; `along`: the sorting key.
+  int count = 0, cells = 0;  // slabs, and cells per slab
+  double width = 0, inv_width = 0, cell = 0, inv_cell = 0;
+  // Robots of slab k, cell c: [start[k·cells + c], start[k·cells + c + 1]).
+  std::vector<uint32_t> start;
+  std::vector<uint32_t> robot;  // robot indices, by slab, then by cell, then by index
+  std::vector<uint32_t> cell_of_robot;
+  std::vector<uint32_t> fill;  // counting-sort cursors
+  void init(int robots, double arena, double target_width, double target_cell);
+  // `across`: the coordinate that picks the slab; `along`: the one that picks the cell.
   void bin(std::span<const double> across, std::span<const double> along);
 };
 

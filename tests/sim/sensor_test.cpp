@@ -17,7 +17,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "sim/epuck.h"
@@ -403,6 +405,48 @@ TEST(Beam, PrefilterIsConservative) {
     }
     EXPECT_GT(drawn, 1000);
   }
+}
+
+// draw_disc_fast leaves the same hits as draw_disc, bit for bit: on random discs, and on discs
+// whose span ends within 1e-16 .. 1e-9 rad of a pixel edge (either side), about half of them
+// inside the band where its tangent test hands over to draw_disc; starting from empty pixels and
+// from pixels already holding discs. (A tangent of an edge off by 1e-3 fails here.)
+TEST(DrawDiscFast, SameHitsAsDrawDisc) {
+  swarmgrid::sim::Rng rng(33, swarmgrid::sim::Stream::placement);
+  long cases = 0, drawn = 0;
+  auto check = [&](const sim::Beam& beam, double a, double l, double R) {
+    const sim::PixelHit starts[3] = {{}, {rng.uniform(0.1, 400), 7, 1}, {a * 1.5, 2, 0}};
+    for (const sim::PixelHit& start_right : starts) {
+      for (const sim::PixelHit& start_left : starts) {
+        sim::PixelHit r1 = start_right, l1 = start_left, r2 = start_right, l2 = start_left;
+        sim::draw_disc(r1, l1, beam, a, l, R, 5, 2);
+        sim::draw_disc_fast(r2, l2, beam, a, l, R, 5, 2);
+        ++cases;
+        drawn += r1.index == 5 || l1.index == 5;
+        auto bits = [](double v) { return std::bit_cast<uint64_t>(v); };
+        ASSERT_TRUE(r1.index == r2.index && r1.group == r2.group &&
+                    bits(r1.distance) == bits(r2.distance) && l1.index == l2.index &&
+                    l1.group == l2.group && bits(l1.distance) == bits(l2.distance))
+            << std::hexfloat << "a=" << a << " l=" << l << " R=" << R << " fp=" << beam.footprint;
+      }
+    }
+  };
+  for (double fp : {0.0, 0.5, 1.0, 2.0, 10.0}) {
+    const sim::Beam beam(fp);
+    for (int k = 0; k < 20000; ++k) {
+      const double a = rng.uniform(-10, 400), l = rng.uniform(-40, 40);
+      check(beam, a, l, rng.uniform() < 0.8 ? kR : rng.uniform(0.5, 20));
+    }
+    // Spans ending next to an edge E: φ − atan(R/d) = E (low end) or φ + atan(R/d) = E.
+    for (int k = 0; k < 20000; ++k) {
+      const double E = beam.edge[k % 4], d = rng.uniform(2 * kR, 400), R = kR;
+      const double half = std::atan(R / d), phi = k % 8 < 4 ? E + half : E - half;
+      const double nudge = std::pow(10.0, rng.uniform(-16, -9)) * (rng.uniform() < 0.5 ? -1 : 1);
+      check(beam, d * std::cos(phi + nudge), d * std::sin(phi + nudge), R);
+    }
+  }
+  std::printf("[measured] draw_disc_fast: %ld cases, %ld drawn\n", cases, drawn);
+  EXPECT_GT(drawn, cases / 20);
 }
 
 }  // namespace
