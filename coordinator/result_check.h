@@ -7,8 +7,8 @@
 
 #include <string>
 
-#include "spec/spec.h"
 #include "proto/messages.h"
+#include "spec/spec.h"
 
 namespace swarmgrid::coordinator {
 
