@@ -36,7 +36,7 @@ def log(text):
 class Job:
     """One JOB running as a `swarmgrid simulate` process."""
 
-    def __init__(self, swarmgrid, body, workdir):
+    def __init__(self, swarmgrid, body, workdir, delay=0.0):
         self.lease = body["lease"]
         self.seed = body["seed"]
         self.series_every = body["series_every"]
@@ -49,11 +49,22 @@ class Job:
                    "--seed", str(self.seed)]
         if self.series_every > 0:
             command += ["--series", self.series_file, "--every", repr(float(self.series_every))]
-        self.process = subprocess.Popen(command, stdout=subprocess.PIPE,
-                                        stderr=subprocess.PIPE, text=True)
+        self.command = command
+        self.start_at = time.monotonic() + delay  # tests slow jobs down to catch them running
+        self.process = None
+
+    def kill(self):
+        if self.process is not None:
+            self.process.kill()
+            self.process.wait()
 
     def outcome(self):
         """The RESULT or ERROR body (type, body) once simulate has ended, else None."""
+        if self.process is None:
+            if time.monotonic() < self.start_at:
+                return None
+            self.process = subprocess.Popen(self.command, stdout=subprocess.PIPE,
+                                            stderr=subprocess.PIPE, text=True)
         if self.process.poll() is None:
             return None
         out, err = self.process.communicate()
@@ -147,7 +158,8 @@ class Worker:
             return 4
         elif kind == "JOB":
             self.asked = max(0, self.asked - 1)
-            self.running.append(Job(self.args.swarmgrid, body, self.workdir))
+            self.running.append(Job(self.args.swarmgrid, body, self.workdir,
+                                    self.args.test_job_delay))
         elif kind == "ERROR":
             lease = body.get("lease")
             log("the coordinator refused %s: %s"
@@ -156,8 +168,7 @@ class Worker:
             # Our leases are gone with the registration; their results would be dropped.
             log("RECONNECT (%s): registering again" % body["reason"])
             for job in self.running:
-                job.process.kill()
-                job.process.wait()
+                job.kill()
             self.running = []
             self.connect()
         elif kind == "DONE":
@@ -222,6 +233,8 @@ def main():
     parser.add_argument("--name", default="%s/%d" % (socket.gethostname(), os.getpid()))
     parser.add_argument("--threads", type=int, default=1)
     parser.add_argument("--patience", type=float, default=60.0, help="seconds")
+    parser.add_argument("--test-job-delay", type=float, default=0.0,
+                        help="seconds to wait before each job (tests)")
     parser.add_argument("--sim-version", type=int,
                         help="default: the sim_version of --swarmgrid, which runs the jobs")
     args = parser.parse_args()

@@ -83,13 +83,13 @@ class Run:
 
 def coordinator(swarmgrid, spec, db, endpoint, log):
     return Run([swarmgrid, "coordinator", "--spec", spec, "--db", db, "--bind", endpoint,
-                "--progress", "lines", "--heartbeat-ms", "500"], log)
+                "--progress", "lines", "--heartbeat-ms", "2000"], log)
 
 
-def python_worker(swarmgrid, endpoint, name, log, threads=2):
+def python_worker(swarmgrid, endpoint, name, log, threads=2, delay=0.0):
     return Run([sys.executable, os.path.join(HERE, "python_worker.py"), "--connect", endpoint,
                 "--swarmgrid", swarmgrid, "--name", name, "--threads", str(threads),
-                "--patience", "60"], log)
+                "--patience", "60", "--test-job-delay", str(delay)], log)
 
 
 # Every stored column that comes from the simulator, and every series row, by job.
@@ -113,13 +113,14 @@ def test_search_with_restart(swarmgrid, tmp):
     db = os.path.join(tmp, "python.db")
     endpoint = "ipc://" + os.path.join(tmp, "coordinator.sock")
     first = coordinator(swarmgrid, spec, db, endpoint, os.path.join(tmp, "coordinator1.log"))
-    worker = python_worker(swarmgrid, endpoint, "py", os.path.join(tmp, "worker.log"))
+    # 0.2 s per job on 2 threads: the 16 jobs take 1.6 s, so the kill comes mid-search.
+    worker = python_worker(swarmgrid, endpoint, "py", os.path.join(tmp, "worker.log"), delay=0.2)
     check(eventually(lambda: results_in(db) >= 3), "results before the restart")
     first.process.send_signal(signal.SIGKILL)
     first.wait()
     stored = results_in(db)
     check(stored < 16, "the kill comes mid-search (%d of 16 stored)" % stored)
-    # Started again at once: within the worker's liveness (5 x 500 ms), so the worker's next
+    # Started again at once: well within the worker's liveness (5 x 2 s), so the worker's next
     # message reaches a coordinator that does not know it, and RECONNECT brings it back.
     second = coordinator(swarmgrid, spec, db, endpoint, os.path.join(tmp, "coordinator2.log"))
     check(second.wait() == 0, "the restarted coordinator finishes: " + second.log())
