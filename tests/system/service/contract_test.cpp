@@ -156,6 +156,29 @@ TEST(Contract, WorkerNameAndPatienceMustMeanSomething) {
                  "--patience must be longer than 0, e.g. 500ms or 30s.");
 }
 
+// --name is the worker's identity: a second live worker of the same name is refused (exit 4),
+// and the search goes on with the first.
+TEST(Contract, ASecondWorkerWithATakenNameIsRefused) {
+  TempDir dir;
+  const auto db = dir / "search.db";
+  const std::string endpoint = "ipc://" + (dir / "c.sock").string();
+  Process coordinator(coordinator_args(db, endpoint), dir / "coordinator.log");
+  Process first(worker_args(endpoint, "node1", {"--test-job-delay-ms", "300"}), dir / "first.log");
+  ASSERT_TRUE(eventually([&] { return jobs_in_state(db, "leased") > 0; })) << coordinator.log();
+  Process second(worker_args(endpoint, "node1"), dir / "second.log");
+  EXPECT_EQ(second.wait(), 4) << second.log();
+  EXPECT_NE(second.log().find("refused this worker: a worker named node1 is already connected "
+                              "(from host "),
+            std::string::npos)
+      << second.log();
+  EXPECT_EQ(first.wait(), 0) << first.log();
+  EXPECT_EQ(coordinator.wait(), 0) << coordinator.log();
+  SqlFile d(db);
+  EXPECT_EQ(d.scalar("SELECT count(*) FROM results WHERE worker = 'node1'"),
+            d.scalar("SELECT count(*) FROM jobs"));
+  EXPECT_EQ(d.scalar("SELECT count(*) FROM workers"), 1);
+}
+
 // With the default heartbeat a worker needs 5 s of silence to call a coordinator lost; a shorter
 // --patience is still what it waits, not 5 s.
 TEST(Contract, PatienceShorterThanTheLivenessPeriodIsHonoured) {
