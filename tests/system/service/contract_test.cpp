@@ -34,12 +34,16 @@ std::vector<std::string> worker_args(const std::string& endpoint, const std::str
   return args;
 }
 
-// Jobs in `state`, 0 while the coordinator has not yet created the file's tables.
-int64_t jobs_in_state(const std::filesystem::path& db, const std::string& state) {
+// Jobs WHERE `condition`, 0 while the coordinator has not yet created the file's tables.
+int64_t jobs_where(const std::filesystem::path& db, const std::string& condition) {
   if (!std::filesystem::exists(db)) return 0;
   SqlFile d(db);
   if (d.scalar("SELECT count(*) FROM sqlite_master WHERE name = 'jobs'") != 1) return 0;
-  return d.scalar("SELECT count(*) FROM jobs WHERE state = '" + state + "'");
+  return d.scalar("SELECT count(*) FROM jobs WHERE " + condition);
+}
+
+int64_t jobs_in_state(const std::filesystem::path& db, const std::string& state) {
+  return jobs_where(db, "state = '" + state + "'");
 }
 
 // One sentence on stderr, exit 2, and nothing created.
@@ -192,30 +196,41 @@ TEST(Contract, PatienceShorterThanTheLivenessPeriodIsHonoured) {
 }
 
 // A worker told twice to stop hands its running jobs back at once (BYE): they go back to the
-// queue without counting as attempts, and another worker runs them.
+// queue without counting as attempts, and another worker runs them. The BYE used to be lost now
+// and then (the process exited before libzmq had sent it, and the coordinator saw a worker
+// disconnect while running jobs), so the hand-back is repeated a few times.
 TEST(Contract, SecondSigtermHandsJobsBackWithoutAnAttempt) {
   TempDir dir;
   const auto db = dir / "search.db";
   const std::string endpoint = "ipc://" + (dir / "c.sock").string();
   Process coordinator(coordinator_args(db, endpoint), dir / "coordinator.log");
-  Process leaver(worker_args(endpoint, "leaver", {"--test-job-delay-ms", "30000"}),
-                 dir / "leaver.log");
-  ASSERT_TRUE(eventually([&] { return jobs_in_state(db, "leased") == 2; })) << coordinator.log();
-  leaver.signal(SIGTERM);
-  ASSERT_TRUE(eventually([&] {
-    return leaver.log().find("finishing 2 job(s)") != std::string::npos;
-  })) << leaver.log();
-  leaver.signal(SIGTERM);
-  EXPECT_EQ(leaver.wait(10s), 0) << leaver.log();
-  ASSERT_TRUE(eventually([&] {
-    return coordinator.log().find("worker leaver left, handing back 2 job(s)") != std::string::npos;
-  })) << coordinator.log();
+  for (int round = 0; round < 20; ++round) {
+    const std::string name = "leaver" + std::to_string(round);
+    SCOPED_TRACE(name);
+    Process leaver(worker_args(endpoint, name, {"--test-job-delay-ms", "30000"}),
+                   dir / (name + ".log"));
+    ASSERT_TRUE(eventually([&] { return jobs_where(db, "lease_holder = '" + name + "'") == 2; }))
+        << coordinator.log();
+    leaver.signal(SIGTERM);
+    ASSERT_TRUE(eventually([&] {
+      return leaver.log().find("finishing 2 job(s)") != std::string::npos;
+    })) << leaver.log();
+    leaver.signal(SIGTERM);
+    EXPECT_EQ(leaver.wait(10s), 0) << leaver.log();
+    const std::string left = "worker " + name + " left, handing back 2 job(s)";
+    const std::string lost = "worker " + name + " disconnected";
+    ASSERT_TRUE(eventually([&] {
+      const std::string log = coordinator.log();
+      return log.find(left) != std::string::npos || log.find(lost) != std::string::npos;
+    })) << coordinator.log();
+    ASSERT_NE(coordinator.log().find(left), std::string::npos) << coordinator.log();
+  }
   Process rest(worker_args(endpoint, "rest"), dir / "rest.log");
   EXPECT_EQ(rest.wait(), 0) << rest.log();
   EXPECT_EQ(coordinator.wait(), 0) << coordinator.log();
   SqlFile d(db);
   EXPECT_EQ(d.scalar("SELECT count(*) FROM jobs WHERE attempts > 0 OR error IS NOT NULL"), 0);
-  EXPECT_EQ(d.scalar("SELECT count(*) FROM results WHERE worker = 'leaver'"), 0);
+  EXPECT_EQ(d.scalar("SELECT count(*) FROM results WHERE worker <> 'rest'"), 0);
   EXPECT_EQ(d.scalar("SELECT count(*) FROM results"), d.scalar("SELECT count(*) FROM jobs"));
   EXPECT_EQ(coordinator.log().find("went silent"), std::string::npos) << coordinator.log();
 }
