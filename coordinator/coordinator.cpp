@@ -130,7 +130,9 @@ class Scheduler {
   // max_attempts.
   void attempt_failed(int64_t job, const std::string& error);
   void lose_worker(const std::string& identity, const std::string& why);
-  void refuse(const std::string& identity, const std::string& reason, const std::string& who);
+  // `kind` groups the log lines that are rate-limited together (default: the reason itself).
+  void refuse(const std::string& identity, const std::string& reason, const std::string& who,
+              const std::string& kind = {});
   // Sends the worker an ERROR saying what was refused, at most once per kTellEvery.
   void tell(Worker& worker, const std::optional<proto::Lease>& lease, const std::string& error);
   // Empty when a READY may register, else the sentence of its REFUSE.
@@ -239,11 +241,12 @@ void Scheduler::lose_worker(const std::string& identity, const std::string& why)
 }
 
 void Scheduler::refuse(const std::string& identity, const std::string& reason,
-                       const std::string& who) {
+                       const std::string& who, const std::string& kind) {
   // Every message of a refused peer gets the answer; the log says it once per connection.
   if (refused_.insert(identity).second) {
     ++summary_.workers_refused;
-    say_limited("refused: " + reason, "coordinator: refused worker " + who + ": " + reason);
+    say_limited("refused: " + (kind.empty() ? reason : kind),
+                "coordinator: refused worker " + who + ": " + reason);
   }
   proto::send(socket_, proto::Refuse{reason}, identity);
 }
@@ -296,7 +299,9 @@ void Scheduler::on_ready(const std::string& identity, const proto::Ready& ready)
   const std::string who = ready.worker + " (" + ready.host + ")";
   const std::string problem = ready_problem(identity, ready);
   if (!problem.empty()) {
-    refuse(identity, problem, who);
+    // Names differ from one refusal to the next; their lines are limited as one kind.
+    const bool name_taken = problem.rfind("a worker named ", 0) == 0;
+    refuse(identity, problem, who, name_taken ? "name taken" : std::string());
     return;
   }
   const bool again = workers_.count(identity) > 0;
