@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format clang libclang-rt-14-dev
   dpkg-dev systemd python3 python3-yaml python3-zmq iproute2
+  ffmpeg
 )
 
 missing=()

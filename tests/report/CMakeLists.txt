@@ -6,3 +6,8 @@ target_link_libraries(report_test PRIVATE swarmgrid_report swarmgrid_render swar
                                           swarmgrid_store swarmgrid_test_support SQLite::SQLite3
                                           PkgConfig::CAIRO GTest::gtest_main)
 gtest_discover_tests(report_test PROPERTIES LABELS report)
+
+# The README's report command on copies of the committed databases (docs/results).
+add_executable(published_report_test published_report_test.cpp)
+target_link_libraries(published_report_test PRIVATE swarmgrid_test_support GTest::gtest_main)
+gtest_discover_tests(published_report_test PROPERTIES LABELS report TIMEOUT 600)

@@ -1,54 +1,161 @@
-// The published results (docs/results/) stay reproducible: jobs of the paper presets, run again
-// by this build, give the numbers the committed databases hold, bit for bit. A change that moves
-// a trajectory fails here and must bump sim::kSimVersion (and rerun the searches).
+// The published results (docs/results/) stay reproducible: a fixed sample of the jobs stored in
+// the committed databases, run again by this build, gives the numbers those databases hold, bit
+// for bit (cost, d, u, pc, every per-group value, and the stored time series). A change that
+// moves a trajectory fails here and must bump sim::kSimVersion (and rerun the searches).
+//
+// The databases are read with plain SQL (tests/support/sql.h), read-only, never through store/:
+// a reader bug must not be able to hide a difference.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "sim/run.h"
 #include "sim/version.h"
 #include "spec/spec.h"
+#include "sql.h"
 
 namespace swarmgrid {
 namespace {
 
-struct Published {
-  const char* preset;
-  const char* key;  // job_key of the job
-  double cost, d, u, pc;
+using nlohmann::json;
+using test::SqlFile;
+
+const std::filesystem::path kResults = std::filesystem::path(SWARMGRID_SOURCE_DIR) / "docs/results";
+
+// The sample, fixed before looking at any stored value: of the N jobs ordered by id, the 10 at
+// positions 0, k, 2k, … 9k with k = N / 10 (integer division). It spans every axis of both
+// presets' enumeration orders without choosing jobs by their results.
+constexpr int64_t kSampleSize = 10;
+// Jobs run concurrently: CI has 2 cores.
+constexpr int kThreads = 2;
+
+struct StoredJob {
+  int64_t id = 0;
+  std::string key;
+  double cost = 0, d = 0, u = 0, pc = 0;
+  int64_t steps = 0, sim_version = 0;
+  json groups;                              // {"d": [...], "u": [...], "pc": [...]}
+  std::vector<std::vector<double>> series;  // t, d, u, pc per row, ascending t
+  std::vector<json> series_pc_groups;
 };
 
-// Copied from the results tables of docs/results/paper-validation.db and of the paper-grid run
-// (sim_version 1), written here as hexadecimal floats so that every bit is visible.
-const Published kPublished[] = {
-    {"paper-grid", "controller.vl2=-0.7;controller.vr2=-1;seed=1", 0x1.2ef93fcf0463cp+35,
-     0x1.25ea3c1bad690p+7, 0x1.419c5d8e7762fp+8, 1.0},
-    {"paper-grid", "controller.vl2=-1;controller.vr2=0;seed=1", 0x1.df4a466e53a20p+37,
-     0x1.cca96ac012e92p+9, 0x1.7cedb84505af6p+13, 0x1.a740da740da74p-2},
-    {"paper-validation", "groups=5;robots_per_group=30;bollards=true;seed=1", 0x1.45dd06cb95fd7p+36,
-     0x1.f0db9b6d57501p+7, 0x1.7def1bdf55138p+9, 1.0},
+struct Sample {
+  Spec spec;
+  std::vector<StoredJob> jobs;
 };
 
-TEST(PublishedResults, PaperJobsReproduceBitForBit) {
-  ASSERT_EQ(sim::kSimVersion, 1) << "a new sim_version: rerun the searches and update the table";
-  for (const Published& p : kPublished) {
-    SCOPED_TRACE(std::string(p.preset) + " " + p.key);
-    const Spec spec = load_preset(p.preset);
-    bool found = false;
-    for (const Job& job : enumerate_jobs(spec)) {
-      if (job_key(spec, job) != p.key) continue;
-      found = true;
-      const sim::RunResult r = sim::run(job_scenario(spec, job), job.seed);
-      // EXPECT_EQ on doubles is exact; %a shows a difference in the last bit.
-      EXPECT_EQ(r.cost, p.cost) << std::hexfloat << r.cost;
-      EXPECT_EQ(r.final.d, p.d) << std::hexfloat << r.final.d;
-      EXPECT_EQ(r.final.u, p.u) << std::hexfloat << r.final.u;
-      EXPECT_EQ(r.final.pc, p.pc) << std::hexfloat << r.final.pc;
-      EXPECT_EQ(r.steps, 24000);
+Sample read_sample(const std::filesystem::path& path) {
+  const SqlFile db(path);
+  Sample sample;
+  sample.spec = parse_spec(json::parse(db.rows("SELECT spec_json FROM searches")[0][0]));
+  const int64_t n = db.scalar("SELECT count(*) FROM jobs");
+  const int64_t k = n / kSampleSize;
+  for (int64_t i = 0; i < kSampleSize; ++i) {
+    const auto text = db.rows(
+        "SELECT j.id, j.key, r.groups_json FROM jobs j JOIN results r ON r.job_id = j.id "
+        "ORDER BY j.id LIMIT 1 OFFSET " +
+        std::to_string(i * k));
+    if (text.empty()) throw std::runtime_error("job at position " + std::to_string(i * k));
+    StoredJob job;
+    job.id = std::stoll(text[0][0]);
+    job.key = text[0][1];
+    job.groups = json::parse(text[0][2]);
+    const std::string where = " WHERE job_id = " + std::to_string(job.id);
+    const auto r = db.reals("SELECT cost, d, u, pc, steps, sim_version FROM results" + where).at(0);
+    job.cost = r[0], job.d = r[1], job.u = r[2], job.pc = r[3];
+    job.steps = static_cast<int64_t>(r[4]), job.sim_version = static_cast<int64_t>(r[5]);
+    job.series = db.reals("SELECT t, d, u, pc FROM series" + where + " ORDER BY t");
+    for (const auto& row : db.rows("SELECT pc_groups_json FROM series" + where + " ORDER BY t")) {
+      job.series_pc_groups.push_back(json::parse(row[0]));
     }
-    EXPECT_TRUE(found) << "the preset no longer has this job";
+    sample.jobs.push_back(std::move(job));
   }
+  return sample;
+}
+
+// Runs every sampled job of `sample` on kThreads threads; results in sample order.
+std::vector<sim::RunResult> rerun(const Sample& sample) {
+  std::map<std::string, Job> by_key;
+  for (const Job& job : enumerate_jobs(sample.spec)) by_key[job_key(sample.spec, job)] = job;
+  std::vector<sim::RunResult> results(sample.jobs.size());
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t i = next++; i < sample.jobs.size(); i = next++) {
+      const auto it = by_key.find(sample.jobs[i].key);
+      if (it == by_key.end()) continue;  // reported by the caller (steps stay 0)
+      sim::RunOptions options;
+      options.series_every = sample.spec.series_every;
+      results[i] = sim::run(job_scenario(sample.spec, it->second), it->second.seed, options);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) threads.emplace_back(work);
+  for (std::thread& t : threads) t.join();
+  return results;
+}
+
+// EXPECT_EQ on doubles is exact; %a shows a difference in the last bit.
+void expect_same(const std::vector<double>& ours, const json& stored, const char* what) {
+  const auto theirs = stored.get<std::vector<double>>();
+  ASSERT_EQ(ours.size(), theirs.size()) << what;
+  for (size_t g = 0; g < ours.size(); ++g) {
+    EXPECT_EQ(ours[g], theirs[g]) << what << "[" << g << "] " << std::hexfloat << ours[g]
+                                  << " stored " << theirs[g];
+  }
+}
+
+void check_database(const char* file, bool has_series) {
+  ASSERT_EQ(sim::kSimVersion, 1) << "a new sim_version: rerun the searches in docs/results";
+  const Sample sample = read_sample(kResults / file);
+  ASSERT_EQ(static_cast<int64_t>(sample.jobs.size()), kSampleSize);
+  const std::vector<sim::RunResult> results = rerun(sample);
+  for (size_t i = 0; i < sample.jobs.size(); ++i) {
+    const StoredJob& s = sample.jobs[i];
+    const sim::RunResult& r = results[i];
+    SCOPED_TRACE(std::string(file) + " job " + std::to_string(s.id) + " " + s.key);
+    ASSERT_EQ(s.sim_version, sim::kSimVersion);
+    ASSERT_GT(r.steps, 0) << "the stored spec has no job with this key";
+    EXPECT_EQ(r.steps, s.steps);
+    EXPECT_EQ(r.cost, s.cost) << std::hexfloat << r.cost << " stored " << s.cost;
+    EXPECT_EQ(r.final.d, s.d) << std::hexfloat << r.final.d << " stored " << s.d;
+    EXPECT_EQ(r.final.u, s.u) << std::hexfloat << r.final.u << " stored " << s.u;
+    EXPECT_EQ(r.final.pc, s.pc) << std::hexfloat << r.final.pc << " stored " << s.pc;
+    expect_same(r.final.d_groups, s.groups.at("d"), "d_groups");
+    expect_same(r.final.u_groups, s.groups.at("u"), "u_groups");
+    expect_same(r.final.pc_groups, s.groups.at("pc"), "pc_groups");
+    if (!has_series) {
+      EXPECT_TRUE(s.series.empty());
+      continue;
+    }
+    ASSERT_FALSE(s.series.empty()) << "a validation job without its stored series";
+    ASSERT_EQ(r.series.size(), s.series.size());
+    for (size_t k = 0; k < r.series.size(); ++k) {
+      SCOPED_TRACE("series row " + std::to_string(k));
+      const sim::SeriesRow& row = r.series[k];
+      EXPECT_EQ(row.t, s.series[k][0]);
+      EXPECT_EQ(row.d, s.series[k][1]) << std::hexfloat << row.d << " stored " << s.series[k][1];
+      EXPECT_EQ(row.u, s.series[k][2]) << std::hexfloat << row.u << " stored " << s.series[k][2];
+      EXPECT_EQ(row.pc, s.series[k][3]) << std::hexfloat << row.pc << " stored " << s.series[k][3];
+      expect_same(row.pc_groups, s.series_pc_groups[k], "series pc_groups");
+    }
+  }
+}
+
+TEST(PublishedResults, PaperGridSampleReproducesBitForBit) {
+  check_database("paper-grid.db", false);
+}
+
+TEST(PublishedResults, PaperValidationSampleReproducesBitForBit) {
+  check_database("paper-validation.db", true);
 }
 
 }  // namespace

@@ -5,6 +5,9 @@
 
 add_library(swarmgrid_test_support STATIC process.cpp spawn.cpp)
 target_include_directories(swarmgrid_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(swarmgrid_test_support PUBLIC SWARMGRID_EXE="$<TARGET_FILE:swarmgrid>")
+# The source tree, for the tests of what it commits (README commands, docs/results): read, never
+# written by a test.
+target_compile_definitions(swarmgrid_test_support PUBLIC SWARMGRID_EXE="$<TARGET_FILE:swarmgrid>"
+                           SWARMGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(swarmgrid_test_support PUBLIC SQLite::SQLite3)
 add_dependencies(swarmgrid_test_support swarmgrid)

@@ -6,6 +6,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
+#include <random>
+#include <stdexcept>
+
 #include "process.h"
 
 namespace swarmgrid::test {
@@ -13,7 +17,8 @@ namespace swarmgrid::test {
 Outcome run_limited(const std::vector<std::string>& args, const std::filesystem::path& log,
                     const Limits& limits) {
   std::filesystem::remove(log);
-  std::vector<std::string> argv_storage = {SWARMGRID_EXE};
+  std::vector<std::string> argv_storage = {limits.exe.empty() ? SWARMGRID_EXE
+                                                              : limits.exe.string()};
   argv_storage.insert(argv_storage.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& a : argv_storage) argv.push_back(a.data());
@@ -56,6 +61,35 @@ Outcome run_limited(const std::vector<std::string>& args, const std::filesystem:
   }
   out.output = read_file(log);
   return out;
+}
+
+SharedDir::SharedDir() {
+  std::random_device rd;
+  for (int i = 0; i < 100; ++i) {
+    const std::filesystem::path candidate = "/tmp/swarmgrid-shared-" + std::to_string(::getpid()) +
+                                            "-" + std::to_string(rd() % 1000000);
+    if (std::filesystem::create_directory(candidate)) {
+      path_ = candidate;
+      std::filesystem::permissions(path_, std::filesystem::perms::all);
+      return;
+    }
+  }
+  throw std::runtime_error("cannot create a directory under /tmp");
+}
+
+SharedDir::~SharedDir() {
+  std::error_code ec;
+  if (std::getenv("SWARMGRID_KEEP_TEST_DIRS") == nullptr) std::filesystem::remove_all(path_, ec);
+}
+
+std::filesystem::path copy_binary(const std::filesystem::path& exe,
+                                  const std::filesystem::path& dir) {
+  const auto copy = dir / exe.filename();
+  std::filesystem::copy_file(exe, copy, std::filesystem::copy_options::overwrite_existing);
+  using std::filesystem::perms;
+  std::filesystem::permissions(copy, perms::owner_all | perms::group_read | perms::group_exec |
+                                         perms::others_read | perms::others_exec);
+  return copy;
 }
 
 }  // namespace swarmgrid::test

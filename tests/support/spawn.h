@@ -1,7 +1,7 @@
 #pragma once
 
 // `swarmgrid` runs with what process.h does not offer: a resource limit, a
-// dropped uid, a working directory.
+// dropped uid, a working directory, another copy of the binary.
 
 #include <filesystem>
 #include <string>
@@ -19,8 +19,31 @@ struct Limits {
   long long file_size = -1;   // RLIMIT_FSIZE in bytes (SIGXFSZ ignored), -1: none
   bool as_nobody = false;     // when root, drop to uid/gid 65534 so that file modes apply
   std::filesystem::path cwd;  // working directory; empty: inherited
+  std::filesystem::path exe;  // the binary to run; empty: the build's (SWARMGRID_EXE)
   int timeout_s = 120;
 };
+
+// A directory every user can enter, for what a command run as nobody must reach: directly
+// under /tmp (searchable by all on every Linux system), never under TMPDIR or the build tree,
+// which may sit in root's home or a `mktemp -d` folder (0700). Mode 0777; removed at
+// destruction.
+class SharedDir {
+ public:
+  SharedDir();
+  ~SharedDir();
+  SharedDir(const SharedDir&) = delete;
+  SharedDir& operator=(const SharedDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// Copies the binary `exe` into `dir` (mode 0755) and returns the copy's path: what Limits::exe
+// takes for a run as nobody, who may not be able to reach the build tree.
+std::filesystem::path copy_binary(const std::filesystem::path& exe,
+                                  const std::filesystem::path& dir);
 
 // Runs `swarmgrid args...` to its end, both streams into `log` (replaced), and returns it.
 Outcome run_limited(const std::vector<std::string>& args, const std::filesystem::path& log,

@@ -1,7 +1,7 @@
 #pragma once
 
 // Reading (and, for fault tests, writing) a store file with plain SQL, independently of
-// common/store: what the tests compare the product against. Every value comes back as text
+// store/: what the tests compare the product against. Every value comes back as text
 // (NULL as ""); a statement SQLite refuses throws std::runtime_error naming it.
 
 #include <sqlite3.h>
@@ -43,6 +43,24 @@ class SqlFile {
         const auto* text = sqlite3_column_text(st, i);
         row.emplace_back(text ? reinterpret_cast<const char*>(text) : "");
       }
+      out.push_back(std::move(row));
+    }
+    sqlite3_finalize(st);
+    return out;
+  }
+
+  // Every column as the double SQLite stores (a REAL is read back with every bit; the text of
+  // rows() rounds it to 15 digits). NULL and text columns give 0.
+  std::vector<std::vector<double>> reals(const std::string& sql) const {
+    sqlite3_stmt* st = nullptr;
+    if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr) != SQLITE_OK) {
+      throw std::runtime_error(sql + ": " + sqlite3_errmsg(db_));
+    }
+    std::vector<std::vector<double>> out;
+    while (sqlite3_step(st) == SQLITE_ROW) {
+      std::vector<double> row;
+      for (int i = 0; i < sqlite3_column_count(st); ++i)
+        row.push_back(sqlite3_column_double(st, i));
       out.push_back(std::move(row));
     }
     sqlite3_finalize(st);

@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "process.h"
-#include "sql.h"
 #include "spawn.h"
+#include "sql.h"
 
 namespace swarmgrid::test {
 namespace {
@@ -123,24 +123,49 @@ class StorageFaults : public ::testing::Test {
 };
 
 TEST_F(StorageFaults, ReadOnlyDatabaseIsRefusedAndKept) {
-  const auto db = dir / "search.db";
-  finished_search(db);
+  // Root ignores file modes: the refused commands run as nobody then, and nobody must reach the
+  // binary and every file they name. A clone in root's home or in a `mktemp -d` folder puts the
+  // build tree (and maybe TMPDIR) under a directory only root may enter, so this test starts
+  // from that case on purpose: its binary sits under a 0700 directory, and what nobody runs and
+  // reads is copied into a SharedDir.
+  const bool root = ::geteuid() == 0;
+  const auto private_build = dir / "private" / "build";
+  std::filesystem::create_directories(private_build);
+  std::filesystem::permissions(dir / "private", std::filesystem::perms::owner_all);
+  const auto private_exe = copy_binary(SWARMGRID_EXE, private_build);
+  SharedDir shared;
+  Limits nobody;
+  nobody.as_nobody = true;
+  nobody.cwd = shared.path();
+  if (root) {
+    nobody.exe = private_exe;
+    EXPECT_EQ(run_limited({"--version"}, dir / "o.log", nobody).code, 127)
+        << "nobody cannot start a binary under a 0700 directory: the case this test guards";
+  }
+  nobody.exe = copy_binary(private_exe, shared.path());
+  ASSERT_EQ(run_limited({"--version"}, dir / "o.log", nobody).code, 0)
+      << "nobody starts the copy: " << read_file(dir / "o.log");
+
+  const auto db = shared / "search.db";
+  write_file(shared / "stored.json", small_spec(2));
+  ASSERT_EQ(run_limited(run_args(shared / "stored.json", db), dir / "setup.log").code, 0)
+      << read_file(dir / "setup.log");
   const auto before = results_of(db);
   ASSERT_EQ(before.size(), 8u);
   std::filesystem::permissions(db, std::filesystem::perms::owner_read |
                                        std::filesystem::perms::group_read |
                                        std::filesystem::perms::others_read);
-  // Root ignores file modes: the refused commands run as nobody then.
-  Limits nobody;
-  nobody.as_nobody = true;
-  std::filesystem::permissions(dir.path(), std::filesystem::perms::all);
-  std::cout << "  (running as " << (::geteuid() == 0 ? "nobody: the test runs as root" : "self")
-            << ")" << std::endl;
-  write_file(dir / "more.json", small_spec(3));
+  std::cout << "  (running as " << (root ? "nobody: the test runs as root" : "self") << ")"
+            << std::endl;
+  write_file(shared / "more.json", small_spec(3));
+  for (const char* file : {"stored.json", "more.json"}) {
+    std::filesystem::permissions(shared / file, std::filesystem::perms::others_read,
+                                 std::filesystem::perm_options::add);  // whatever the umask
+  }
   const std::string bytes = read_file(db);
-  expect_one_sentence(run_limited(run_args(dir / "more.json", db), dir / "o.log", nobody),
+  expect_one_sentence(run_limited(run_args(shared / "more.json", db), dir / "o.log", nobody),
                       db.filename().string(), "read-only file, run extending the search");
-  expect_one_sentence(run_limited(run_args(dir / "stored.json", db), dir / "o.log", nobody),
+  expect_one_sentence(run_limited(run_args(shared / "stored.json", db), dir / "o.log", nobody),
                       db.filename().string(), "read-only file, run resuming the search");
   expect_one_sentence(run_limited({"retry", "--db", db.string()}, dir / "o.log", nobody),
                       db.filename().string(), "read-only file, retry");
@@ -290,8 +315,8 @@ TEST_F(StorageFaults, FullDiskMidSearchKeepsResultsAndResumeFinishes) {
   const std::string summary = "search fill-the-disk stopped: ";
   const auto at = full.output.find(summary);
   ASSERT_NE(at, std::string::npos) << full.output;
-  EXPECT_EQ(full.output.substr(at + summary.size(), 40).rfind(
-                std::to_string(before.size()) + "/200 done", 0),
+  EXPECT_EQ(full.output.substr(at + summary.size(), 40)
+                .rfind(std::to_string(before.size()) + "/200 done", 0),
             0u)
       << full.output;
 
