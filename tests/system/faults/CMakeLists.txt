@@ -1,6 +1,6 @@
 # Reliability: process faults, storage faults, the CLI's error table, and a bounded
-# libFuzzer run of tests/fuzz in a second build tree. All labelled `faults`:
-#   ctest --test-dir BUILD -L faults
+# libFuzzer run of tests/fuzz in a second build tree. All labelled `faults`, the fuzz run also
+# `fuzz`:  ctest --test-dir BUILD -L faults,  ctest --test-dir BUILD -L fuzz
 
 # 1. A search of 300 jobs under SIGKILL/SIGSTOP of workers and SIGKILL of the coordinator,
 # compared bit for bit with an undisturbed run. Three schedules.
@@ -30,7 +30,7 @@ if(SWARMGRID_CLANGXX)
            COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_SOURCE_DIR}/tests/fuzz
                    -DBINARY=${CMAKE_BINARY_DIR}/fuzz-tree -DCXX=${SWARMGRID_CLANGXX}
                    -DSECONDS=${SWARMGRID_FUZZ_SECONDS} -P ${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzz.cmake)
-  set_tests_properties(faults_fuzz_bounded PROPERTIES LABELS faults TIMEOUT 900)
+  set_tests_properties(faults_fuzz_bounded PROPERTIES LABELS "faults;fuzz" TIMEOUT 900)
 else()
   message(STATUS "clang++ not found: the faults_fuzz_bounded test is not registered")
 endif()
