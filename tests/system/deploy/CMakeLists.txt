@@ -19,12 +19,11 @@ add_test(NAME deploy_slurm
          COMMAND ${SWARMGRID_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh ${CMAKE_SOURCE_DIR}
                  $<TARGET_FILE:swarmgrid>)
 set_tests_properties(deploy_slurm PROPERTIES LABELS deploy TIMEOUT 60)
-# swarmgrid.sbatch for real (fake srun/scontrol, CURVE keys). Reported as skipped (77), never
-# as passed, while this build has no `swarmgrid keygen`.
+# swarmgrid.sbatch for real (fake srun/scontrol, CURVE keys made by `swarmgrid keygen`).
 add_test(NAME deploy_slurm_curve
          COMMAND ${SWARMGRID_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh ${CMAKE_SOURCE_DIR}
                  $<TARGET_FILE:swarmgrid> curve)
-set_tests_properties(deploy_slurm_curve PROPERTIES LABELS deploy TIMEOUT 150 SKIP_RETURN_CODE 77)
+set_tests_properties(deploy_slurm_curve PROPERTIES LABELS deploy TIMEOUT 150)
 
 # Kubernetes manifests: names, labels, selectors, ports, mounts, secrets and CLI flags agree.
 if(SWARMGRID_PYTHON3)
@@ -37,8 +36,9 @@ else()
 endif()
 
 # Multi-host: coordinator and two workers in three network namespaces (veth pairs), one
-# worker's link cut mid-search and restored; exactly one result per job. Needs root and
-# `ip netns`; fails loudly (never passes) where namespaces cannot be created.
+# worker's link cut mid-search and restored; exactly one result per job, the cut worker's leases
+# lost and the worker back. Needs root, `ip netns` and `swarmgrid keygen`; fails loudly (never
+# passes) without them.
 add_test(NAME netns_multihost
          COMMAND ${SWARMGRID_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/netns_test.sh $<TARGET_FILE:swarmgrid>)
 set_tests_properties(netns_multihost PROPERTIES LABELS deploy TIMEOUT 240 RUN_SERIAL ON)

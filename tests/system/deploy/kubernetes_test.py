@@ -146,16 +146,12 @@ def main():
     cores = int(cpu[:-1]) / 1000 if cpu.endswith("m") else float(cpu)
     check(float(wflags.get("--threads", "0")) == cores, "worker --threads != its cpu request")
 
-    # Flags exist in the CLI (issue 5's CURVE flags once `swarmgrid keygen` is built).
+    # Flags exist in the CLI, the CURVE ones included (the manifests mount keys made by keygen).
     top = subprocess.run([exe, "--help"], capture_output=True, text=True).stdout
-    have_curve = re.search(r"^ +keygen ", top, re.M) is not None
-    curve = {"--curve-secret", "--allow", "--coordinator-key"}
+    check(re.search(r"^ +keygen ", top, re.M), "this build has no `swarmgrid keygen`")
     for cmd, flags in ((ccmd, cflags), (wcmd, wflags), ("status", {"--db": None})):
         helptext = subprocess.run([exe, cmd, "--help"], capture_output=True, text=True).stdout
         for f in flags:
-            if f in curve and not have_curve:
-                print("note: %s %s (issue 5) not checked: this build has no keygen" % (cmd, f))
-                continue
             check(f in helptext, "swarmgrid %s has no flag %s" % (cmd, f))
 
     # The Containerfile installs the .deb on Debian and the manifests run its user.

@@ -2,7 +2,9 @@
 # Multi-host search across network namespaces: the coordinator in one namespace, a worker in
 # each of two others, each joined to the coordinator by its own veth pair. Mid-search the
 # first worker's link is cut (interface down, longer than the coordinator's liveness timeout)
-# and brought back. The search must complete with exactly one result per job.
+# and brought back. The search must complete with exactly one result per job, and the cut must
+# have bitten: the first worker's leases were taken back (an attempt counted against it) and,
+# once its link was back, it rejoined and stored results again.
 # Needs root and `ip netns`; if namespaces cannot be made, this fails loudly (never passes).
 # Usage: netns_test.sh SWARMGRID_EXE
 set -euo pipefail
@@ -46,17 +48,13 @@ jobs=120
 db=$scratch/search.db
 port=5599
 
-# CURVE keys once this build has `swarmgrid keygen` (a non-loopback bind then requires them).
-coord_keys=() w_keys=()
-if "$exe" --help | grep -Eq '^ +keygen '; then
-  "$exe" keygen --out "$scratch/keys" --name c >/dev/null
-  "$exe" keygen --out "$scratch/keys" --name w >/dev/null
-  coord_keys=(--curve-secret "$scratch/keys/c.key_secret" --allow "$scratch/keys/w.key")
-  w_keys=(--curve-secret "$scratch/keys/w.key_secret" --coordinator-key "$scratch/keys/c.key")
-  echo "ok: CURVE keys made with swarmgrid keygen"
-else
-  echo "note: this build has no keygen: plaintext ZeroMQ between namespaces"
-fi
+# CURVE keys: a non-loopback bind requires them.
+"$exe" --help | grep -Eq '^ +keygen ' || fail "this build has no 'swarmgrid keygen': multi-host test NOT run"
+"$exe" keygen --out "$scratch/keys" --name c >/dev/null
+"$exe" keygen --out "$scratch/keys" --name w >/dev/null
+coord_keys=(--curve-secret "$scratch/keys/c.key_secret" --allow "$scratch/keys/w.key")
+w_keys=(--curve-secret "$scratch/keys/w.key_secret" --coordinator-key "$scratch/keys/c.key")
+echo "ok: CURVE keys made with swarmgrid keygen"
 
 ip netns exec "$ns_c" "$exe" coordinator --spec "$scratch/spec.json" --db "$db" \
   --bind "tcp://0.0.0.0:$port" "${coord_keys[@]}" --progress lines >"$scratch/coord.log" 2>&1 &
@@ -101,11 +99,15 @@ total=$(sqlite3 "$db" "SELECT count(*) FROM jobs;")
 dups=$(sqlite3 "$db" "SELECT count(*) FROM (SELECT job_id FROM results GROUP BY job_id HAVING count(*) > 1);")
 by_worker=$(sqlite3 "$db" "SELECT group_concat(n, ' ') FROM (SELECT worker || '=' || count(*) AS n FROM results GROUP BY worker);" 2>/dev/null || echo "?")
 w1_end=$(sqlite3 "$db" "SELECT count(*) FROM results WHERE worker = 'w1';")
-echo "w1 rejoined after the cut: $((w1_end - w1_at_restore)) results stored after its link came back"
+# A lease taken back from a lost worker counts an attempt, with the worker named in jobs.error.
+w1_lost=$(sqlite3 "$db" "SELECT count(*) FROM jobs WHERE attempts > 0 AND error LIKE '%w1%';")
+echo "w1 lost $w1_lost lease(s) to the cut; rejoined: $((w1_end - w1_at_restore)) results stored after its link came back"
 echo "results: $n rows, $distinct distinct jobs of $total, duplicates $dups; by worker: $by_worker"
 grep -iE 'dead|requeue|late|lost' "$scratch/coord.log" | head -5 || true
 [ "$total" = "$jobs" ] || fail "the search has $total jobs, want $jobs"
 [ "$n" = "$jobs" ] && [ "$distinct" = "$jobs" ] && [ "$dups" = 0 ] \
   || fail "want exactly one result per job"
 [ "$during" -lt "$jobs" ] || fail "the search finished before the link came back: the cut tested nothing"
+[ "$w1_lost" -ge 1 ] || fail "no lease of w1 was taken back during the cut: the cut tested nothing"
+[ "$w1_end" -gt "$w1_at_restore" ] || fail "w1 stored no result after its link came back: it never rejoined"
 echo "ok: search across namespaces finished with one result per job despite the cut"

@@ -5,8 +5,7 @@
 #   array   swarmgrid-array.sbatch on the test-tiny preset, then run again (resume: no new work)
 #   curve   swarmgrid.sbatch (coordinator + CURVE keys + srun worker) on test-tiny
 # Usage: slurm_test.sh SOURCE_DIR SWARMGRID_EXE [static+array | curve]
-# Exit 77 (ctest: skipped, never passed) when `curve` cannot run because this build has no
-# `swarmgrid keygen` yet.
+# A build without `swarmgrid keygen` fails both parts: the scripts need it.
 set -euo pipefail
 src=$1/deploy/slurm
 exe=$2
@@ -52,21 +51,17 @@ if [ "$part" = static+array ]; then
     grep -qi 'shared.memory' "$src/$f" || fail "$f does not say why one host holds the database"
   done
   grep -q '^srun .*\(--ntasks-per-node=1\)' "$src/swarmgrid.sbatch" || fail "no srun of workers per node"
-  # Flags used against `--help`; the CURVE flags of issue 5 once keygen exists.
-  have_curve=0; has_keygen && have_curve=1
+  # Flags used against `--help`, the CURVE flags included.
+  has_keygen || fail "this build has no 'swarmgrid keygen', which swarmgrid.sbatch runs"
   for f in swarmgrid.sbatch swarmgrid-array.sbatch; do
     # Join continuation lines, then take each "$SWARMGRID" CMD ... line.
     sed -e ':a' -e '/\\$/N; s/\\\n//; ta' "$src/$f" | grep '"\$SWARMGRID" [a-z]' |
     while read -r line; do
       cmd=$(echo "$line" | sed 's/.*"\$SWARMGRID" \([a-z]*\).*/\1/')
-      if [ "$cmd" = keygen ] && [ $have_curve = 0 ]; then echo "note: keygen not built yet"; continue; fi
       "$exe" --help | grep -Eq "^ +$cmd " || fail "$f: swarmgrid has no command $cmd"
       help=$("$exe" "$cmd" --help 2>&1) || fail "$f: swarmgrid $cmd --help fails"
       rest=${line#*\"\$SWARMGRID\" }   # srun's own options come before "$SWARMGRID"
       for flag in $(echo " $rest" | grep -o -- ' --[a-z-]*' | sort -u); do
-        case "$flag" in --curve-secret|--allow|--coordinator-key)
-          [ $have_curve = 0 ] && { echo "note: $flag (issue 5) not checked: no keygen in this build"; continue; } ;;
-        esac
         echo "$help" | grep -q -- "$flag" || fail "$f: swarmgrid $cmd has no $flag"
       done
     done
@@ -91,9 +86,7 @@ if [ "$part" = static+array ]; then
 fi
 
 # curve: the main script, coordinator + one srun worker, on loopback through the fake Slurm.
-has_keygen || {
-  echo "SKIPPED: this build has no 'swarmgrid keygen' (issue 5): swarmgrid.sbatch NOT run" >&2
-  exit 77; }
+has_keygen || fail "this build has no 'swarmgrid keygen': swarmgrid.sbatch cannot run"
 port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')
 mkdir -p "$scratch/work" && cd "$scratch/work"
 SWARMGRID_PRESET=test-tiny SWARMGRID_PORT=$port SWARMGRID_DIR=$scratch/work/sg \
