@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -522,6 +523,33 @@ TEST(RenderCommand, VideoWithoutFfmpegIsAClearError) {
   expect_refused(d, with_tiny({"--out", d.file("v.mp4"), "--every", "1"}), "ffmpeg");
   setenv("PATH", saved.c_str(), 1);
   EXPECT_FALSE(fs::exists(d.file("v.mp4")));
+}
+
+// What ffprobe says of a video's first stream: "codec_type,width,height,r_frame_rate,frames".
+std::string ffprobe_stream(const std::string& video) {
+  const std::string cmd =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=codec_type,width,height,r_frame_rate,nb_read_frames -of csv=p=0 '" +
+      video + "' 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return "cannot start ffprobe";
+  std::string out;
+  char buffer[256];
+  while (fgets(buffer, sizeof buffer, pipe) != nullptr) out += buffer;
+  const int status = pclose(pipe);
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return status == 0 ? out
+                     : "ffprobe failed (is it installed? deploy/setup.sh installs ffmpeg): " + out;
+}
+
+TEST(RenderCommand, VideoHasOneFramePerStepAtThePanelSize) {
+  TempDir d;
+  // 5 simulated seconds, a frame every 0.5 s from t = 0: 11 frames, 10 per second of video,
+  // each one 100 x 100 panel.
+  const Outcome o =
+      run(d, with_tiny({"--out", d.file("v.mp4"), "--every", "0.5", "--size", "100"}));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_EQ(ffprobe_stream(d.file("v.mp4")), "video,100,100,10/1,11");
 }
 
 TEST(RenderCommand, BadInputIsOneSentenceAndExit2) {
