@@ -6,8 +6,10 @@
 //
 //   process_faults --seed N     exit 0 when every check passes, 1 otherwise
 //
-// It prints the figures of the run (faults injected, simulations redone, late results dropped,
-// wall time) for the note.
+// Each fault must bite, or it proves nothing: a killed worker's job is redone by another worker,
+// and a worker stopped past its lease loses the job to another one and has its late result
+// dropped when it wakes. It prints the figures of the run (faults injected, simulations redone,
+// late results dropped, wall time).
 
 #include <signal.h>
 #include <sqlite3.h>
@@ -144,6 +146,23 @@ struct Figures {
   double stopped_seconds = 0;
 };
 
+// A worker a fault hit, and the job it had started last when it was hit (-1: none yet).
+struct Hit {
+  std::string worker;
+  int64_t job = -1;
+  std::filesystem::path coordinator_log;  // the coordinator's at the time (SIGSTOP)
+};
+
+// The job ids a worker started, in order, from its --test-job-log ("job seed" lines).
+std::vector<int64_t> jobs_started(const std::filesystem::path& job_log) {
+  std::vector<int64_t> out;
+  std::istringstream in(std::filesystem::exists(job_log) ? read_file(job_log) : "");
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty()) out.push_back(std::stoll(line.substr(0, line.find(' '))));
+  }
+  return out;
+}
+
 class Driver {
  public:
   Driver(uint64_t seed, const TempDir& dir) : rng_(seed), dir_(dir) {
@@ -168,9 +187,22 @@ class Driver {
         std::vector<std::string>{"worker", "--connect", endpoint_, "--threads", "1", "--name", name,
                                  "--backoff-initial-ms", "200", "--patience", "60s",
                                  "--test-job-delay-ms", kJobDelayMs, "--test-job-log",
-                                 (dir_ / "jobs.log").string()},
+                                 job_log(name).string()},
         dir_ / (name + ".log"));
     ++figures_.workers_started;
+  }
+
+  // One job log per worker: which worker started which job, in order.
+  std::filesystem::path job_log(const std::string& name) const {
+    return dir_ / ("jobs-" + name + ".log");
+  }
+  std::string name_of(const Process* w) const {
+    return std::string("w").append(std::to_string(w - workers_.data()));
+  }
+  // The job `w` started last (it is running it: one thread, so the log's last line).
+  Hit hit(const Process* w) const {
+    const auto started = jobs_started(job_log(name_of(w)));
+    return Hit{name_of(w), started.empty() ? -1 : started.back(), coordinator_logs_.back()};
   }
 
   // A worker that is running and not stopped, at random.
@@ -223,6 +255,7 @@ class Driver {
           if (victim == nullptr) break;
           victim->signal(SIGKILL);
           victim->wait(10s);
+          killed_.push_back(hit(victim));
           ++figures_.worker_kills;
           say("SIGKILL worker pid " + std::to_string(victim->pid()) + ", starting a new one");
           start_worker();
@@ -234,6 +267,7 @@ class Driver {
           // Past its 5 s lease (1 s heartbeat x 5): the coordinator declares it dead.
           const double hold = uniform(6.0, 8.0);
           victim->signal(SIGSTOP);
+          stopped_.push_back(hit(victim));
           say("SIGSTOP worker pid " + std::to_string(victim->pid()) + " for " +
               std::to_string(hold).substr(0, 3) + " s");
           sleep_s(hold);
@@ -277,6 +311,7 @@ class Driver {
   }
 
   Figures figures_;
+  std::vector<Hit> killed_, stopped_;
   std::mt19937_64 rng_;
   const TempDir& dir_;
   std::string endpoint_;
@@ -346,9 +381,55 @@ int main_impl(uint64_t seed) {
     check(equal == kJobs, "SQL: " + std::to_string(equal) + " of 300 results equal");
   }
 
+  // The faults bit. A killed worker was running a job (it started one and had not sent it): the
+  // stored result of that job comes from another worker, so the job was redone. A worker stopped
+  // past its lease lost its job to another worker, and when it woke up and sent its result, the
+  // coordinator dropped it as late.
+  {
+    SqlFile d(driver.db_);
+    auto stored_by = [&](int64_t job) {
+      const auto r = d.rows("SELECT worker FROM results WHERE job_id = " + std::to_string(job));
+      return r.empty() ? std::string("(no result)") : r[0][0];
+    };
+    int redone = 0;
+    for (const Hit& k : driver.killed_) {
+      const std::string by = k.job < 0 ? "" : stored_by(k.job);
+      std::cout << "killed " << k.worker << " was running job " << k.job << "; stored from " << by
+                << std::endl;
+      if (k.job >= 0 && by != k.worker) ++redone;
+    }
+    check(redone >= 1,
+          "no job of a killed worker was redone by another worker: the kills bit "
+          "nothing");
+    for (const Hit& s : driver.stopped_) {
+      const std::string by = s.job < 0 ? "" : stored_by(s.job);
+      std::cout << "stopped " << s.worker << " was running job " << s.job << "; stored from " << by
+                << std::endl;
+      check(s.job >= 0 && by != s.worker, "the stopped worker " + s.worker + " kept its job " +
+                                              std::to_string(s.job) +
+                                              ": its lease was never taken back");
+      // Its late result for that job is dropped by the coordinator it was talking to, or by its
+      // successor (the log names the job in both cases).
+      bool dropped_late = false;
+      bool from_here = false;
+      for (const auto& log : driver.coordinator_logs_) {
+        from_here = from_here || log == s.coordinator_log;
+        if (from_here && read_file(log).find("late or duplicate result for job " +
+                                             std::to_string(s.job) + " ") != std::string::npos) {
+          dropped_late = true;
+        }
+      }
+      check(dropped_late, "no late result for job " + std::to_string(s.job) + " of the stopped " +
+                              "worker " + s.worker + " was dropped: the SIGSTOP bit nothing");
+    }
+  }
+
   // The figures.
-  const std::string job_log = read_file(dir / "jobs.log");
-  const int64_t simulations = count_of(job_log, "\n");
+  int64_t simulations = 0;
+  for (int i = 0; i < driver.figures_.workers_started; ++i) {
+    simulations +=
+        static_cast<int64_t>(jobs_started(driver.job_log("w" + std::to_string(i))).size());
+  }
   int64_t dropped = 0, lost = 0;
   for (const auto& log : driver.coordinator_logs_) {
     const std::string text = read_file(log);
@@ -372,9 +453,13 @@ int main_impl(uint64_t seed) {
             << requeued << " leases of killed coordinators requeued, " << lost
             << " workers declared lost, " << dropped << " late results dropped; "
             << driver.wall_seconds_ << " s wall time" << std::endl;
-  std::cout << (failures == 0 ? "PASS" : "FAIL") << ": 300 jobs, exactly one result each, "
-            << (failures == 0 ? "all" : "not all") << " bit-identical to the undisturbed run"
-            << std::endl;
+  if (failures == 0) {
+    std::cout << "PASS: 300 jobs, exactly one result each, all bit-identical to the undisturbed "
+                 "run; every fault bit"
+              << std::endl;
+  } else {
+    std::cout << "FAIL: " << failures << " check(s) failed (the FAILED lines above)" << std::endl;
+  }
   return failures == 0 ? 0 : 1;
 }
 
