@@ -11,3 +11,10 @@ gtest_discover_tests(report_test PROPERTIES LABELS report)
 add_executable(published_report_test published_report_test.cpp)
 target_link_libraries(published_report_test PRIVATE swarmgrid_test_support GTest::gtest_main)
 gtest_discover_tests(published_report_test PROPERTIES LABELS report TIMEOUT 600)
+
+# The verdict rules of report.md, each flipped at its documented threshold on synthetic stores,
+# and the heatmap's values against SQL ln(avg(cost)).
+add_executable(verdict_test verdict_test.cpp)
+target_link_libraries(verdict_test PRIVATE swarmgrid_report swarmgrid_analysis swarmgrid_store
+                                           swarmgrid_test_support GTest::gtest_main)
+gtest_discover_tests(verdict_test PROPERTIES LABELS report)
