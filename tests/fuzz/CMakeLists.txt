@@ -4,7 +4,8 @@
 #   cmake -S tests/fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
 #   cmake --build build-fuzz -j2
 #   build-fuzz/fuzz_wire_decode tests/fuzz/corpus/wire_decode -max_total_time=60
-# tests/system/faults runs that for a bounded time as the ctest test fuzz_bounded (label faults).
+# tests/system/faults runs that for a bounded time as the ctest test faults_fuzz_bounded (labels
+# faults and fuzz).
 cmake_minimum_required(VERSION 3.25)
 project(swarmgrid_fuzz LANGUAGES CXX)
 
