@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include "analysis/query.h"
+#include "analysis/heatmap.h"
 #include "process.h"
 #include "report/report.h"
 #include "sim/version.h"
