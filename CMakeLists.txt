@@ -37,6 +37,7 @@ find_package(Threads REQUIRED)
 
 # Bottom layer first; each module only links modules added before it (docs/design.md).
 add_subdirectory(common)
+add_subdirectory(strategy)
 add_subdirectory(sim)
 add_subdirectory(spec)
 add_subdirectory(proto)
