@@ -63,9 +63,13 @@ std::unique_ptr<Strategy> restore_strategy(const json& state) {
     throw std::invalid_argument("a strategy state must be an object with a method name.");
   }
   const std::string method = state["method"].get<std::string>();
-  if (method == "random") return detail::restore_random(state);
-  if (method == "cmaes") return detail::restore_cmaes(state);
-  if (method == "race") return detail::restore_race(state);
+  try {
+    if (method == "random") return detail::restore_random(state);
+    if (method == "cmaes") return detail::restore_cmaes(state);
+    if (method == "race") return detail::restore_race(state);
+  } catch (const json::exception& e) {
+    throw std::invalid_argument("the stored " + method + " state is damaged (" + e.what() + ").");
+  }
   throw std::invalid_argument("strategy state has unknown method \"" + method + "\".");
 }
 

@@ -324,6 +324,14 @@ TEST(Errors, BadResultsAreRefusedAndChangeNothing) {
   EXPECT_THROW(cost_matrix(results), std::logic_error);
 }
 
+TEST(Errors, ADamagedStateIsRefused) {
+  json state = make_strategy(kMethods[1], kBox, kSeeds)->state();
+  state["cmaes"].erase("covariance");
+  EXPECT_THROW(restore_strategy(state), std::invalid_argument);
+  EXPECT_THROW(restore_strategy(json{{"method", "annealing"}}), std::invalid_argument);
+  EXPECT_THROW(restore_strategy(json::array()), std::invalid_argument);
+}
+
 TEST(Errors, BadMethodsGetOneSentence) {
   auto message = [](const json& method, const SeedRange& seeds = kSeeds) {
     try {
