@@ -177,7 +177,7 @@ class Cmaes final : public Strategy {
     for (int d = 0; d < k_.n; ++d) {
       x[d] = c_.box.lo[d] + (c_.box.hi[d] - c_.box.lo[d]) * std::clamp(u[d], 0.0, 1.0);
     }
-    return x;
+    return snap(c_.box, std::move(x));
   }
 
   int64_t seeds_per_candidate() const {

@@ -97,7 +97,7 @@ class IteratedRace final : public Strategy {
           x[d] = uniform(c_.rng, c_.box.lo[d], c_.box.hi[d]);
           sd[d] = (c_.box.hi[d] - c_.box.lo[d]) / 2;
         }
-        add(c_.next_id++, x, sd);
+        add(c_.next_id++, snap(c_.box, x), sd);
         continue;
       }
       // Parent by rank: weight E - r + 1 for rank r = 1..E (irace §3.2).
@@ -115,7 +115,7 @@ class IteratedRace final : public Strategy {
         sd[d] = p.sd[d] * shrink;
         x[d] = truncated_normal(p.x[d], sd[d], c_.box.lo[d], c_.box.hi[d]);
       }
-      add(c_.next_id++, x, sd);
+      add(c_.next_id++, snap(c_.box, x), sd);
     }
     if (race_.ids.size() < 2 || !propose_block(race_, c_, iteration_, "race", block_)) {
       c_.finished = true;

@@ -69,7 +69,7 @@ class RandomSearch final : public Strategy {
       std::vector<double> x(c_.box.dim());
       for (int d = 0; d < c_.box.dim(); ++d) x[d] = uniform(c_.rng, c_.box.lo[d], c_.box.hi[d]);
       ids.push_back(c_.next_id++);
-      xs.push_back(std::move(x));
+      xs.push_back(snap(c_.box, std::move(x)));
     }
     propose(c_, c_.batch_index, "random", std::move(ids), std::move(xs), seeds_);
   }

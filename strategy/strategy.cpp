@@ -48,6 +48,17 @@ Eigen::MatrixXd cost_matrix(const BatchResults& results) {
   return m;
 }
 
+std::vector<double> snap(const Box& box, std::vector<double> x) {
+  for (int d = 0; d < box.dim(); ++d) {
+    if (box.decimals >= 0) {
+      const double scale = std::pow(10.0, box.decimals);  // exact for decimals <= 22
+      x[d] = std::round(x[d] * scale) / scale;
+    }
+    x[d] = std::clamp(x[d], box.lo[d], box.hi[d]);
+  }
+  return x;
+}
+
 std::unique_ptr<Strategy> make_strategy(const json& method, const Box& box,
                                         const SeedRange& seeds) {
   detail::Common common = detail::make_common(method, box, seeds);
@@ -233,6 +244,9 @@ Common make_common(const json& method, const Box& box, const SeedRange& seeds) {
       throw std::invalid_argument("space[" + std::to_string(i) + "] needs finite min < max.");
     }
   }
+  if (box.decimals < -1 || box.decimals > 15) {
+    throw std::invalid_argument("the search space's decimals must be between 0 and 15.");
+  }
   Common common;
   common.method = method["name"].get<std::string>();
   common.params = method;
@@ -261,7 +275,10 @@ json common_to_json(const Common& c) {
   for (uint64_t w : c.rng.s) rng.push_back(hex(w));
   return {{"method", c.method},
           {"params", c.params},
-          {"box", {{"lo", doubles_to_json(c.box.lo)}, {"hi", doubles_to_json(c.box.hi)}}},
+          {"box",
+           {{"lo", doubles_to_json(c.box.lo)},
+            {"hi", doubles_to_json(c.box.hi)},
+            {"decimals", c.box.decimals}}},
           {"seed_range",
            {{"first", u64_to_json(c.seeds.first)}, {"count", u64_to_json(c.seeds.count)}}},
           {"budget", c.budget},
@@ -281,6 +298,7 @@ Common common_from_json(const json& j) {
   c.params = j.at("params");
   c.box.lo = doubles_from_json(j.at("box").at("lo"));
   c.box.hi = doubles_from_json(j.at("box").at("hi"));
+  c.box.decimals = j.at("box").at("decimals").get<int>();
   c.seeds.first = u64_from_json(j.at("seed_range").at("first"));
   c.seeds.count = u64_from_json(j.at("seed_range").at("count"));
   c.budget = j.at("budget").get<int64_t>();

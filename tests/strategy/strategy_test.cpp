@@ -292,6 +292,27 @@ TEST(State, ARestoredStrategyProposesExactlyTheSameBatches) {
   }
 }
 
+TEST(Box, CandidatesAreRoundedToTheSpacesDecimals) {
+  Box box = kBox;
+  box.decimals = 6;
+  const Objective f = noisy_quadratic({0.2, 0.9, -0.4, 1.3, -1.1, 0.0});
+  for (const json& method : kMethods) {
+    auto s = make_strategy(method, box, kSeeds);
+    int batches = 0;
+    while (s->pending() && batches < 40) {
+      for (const auto& x : s->pending()->candidates) {
+        for (double v : x) {
+          EXPECT_EQ(std::round(v * 1e6) / 1e6, v) << method["name"];
+          EXPECT_LE(std::fabs(v), 1.0);
+        }
+      }
+      s->tell(evaluate(*s->pending(), f));
+      ++batches;
+    }
+    EXPECT_EQ(restore_strategy(json::parse(s->state().dump()))->state(), s->state());
+  }
+}
+
 TEST(State, DoublesRoundTripBitForBit) {
   const std::vector<double> hard{
       0.1,  1.0 / 3.0,          -2.2250738585072014e-308, 4.9e-324, 1.7976931348623157e308,
