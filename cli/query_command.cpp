@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "analysis/best.h"
 #include "analysis/cells.h"
 #include "cli/commands.h"
 #include "render/render.h"
@@ -16,6 +17,8 @@ struct QueryOptions {
   std::string db;
   std::string format;
   bool all = false;
+  int64_t top = 10;
+  int64_t min_n = 1;
 };
 
 }  // namespace
@@ -38,8 +41,27 @@ Command add_query_command(CLI::App& app) {
   j->add_option("--db", jobs->db, "The search's SQLite file")->required()->type_name("FILE");
   j->add_option("--format", jobs->format, "csv (default), json or table")->type_name("FORMAT");
   j->add_flag("--all", jobs->all, "Include jobs without a result (pending, running, failed)");
-  return Command{sub, [c, cells, jobs] {
-                   if (c->parsed()) {
+  auto best = std::make_shared<QueryOptions>();
+  best->format = "table";
+  CLI::App* b = sub->add_subcommand(
+      "best",
+      "The best candidates (a method search) or cells (a grid), lowest mean cost first: "
+      "candidate, the searched columns, generation, phase, n, mean_cost, ln_mean_cost, "
+      "sem_cost, strategy_best.");
+  b->add_option("--db", best->db, "The search's SQLite file")->required()->type_name("FILE");
+  b->add_option("--top", best->top, "How many rows (default 10; 0: all)")
+      ->type_name("K")
+      ->check(CLI::NonNegativeNumber);
+  b->add_option("--min-n", best->min_n, "Only candidates with at least N results (default 1)")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber);
+  b->add_option("--format", best->format, "table (default), csv or json")->type_name("FORMAT");
+  return Command{sub, [c, cells, jobs, b, best] {
+                   if (b->parsed()) {
+                     const Format format = parse_format(best->format);
+                     Store store = Store::open_existing(best->db, false);
+                     std::cout << format_table(query_best(store, best->top, best->min_n), format);
+                   } else if (c->parsed()) {
                      const Format format = parse_format(cells->format);
                      Store store = Store::open_existing(cells->db, false);
                      std::cout << format_table(query_cells(store), format);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/text.h"
+#include "coordinator/method_search.h"
 #include "coordinator/progress.h"
 #include "coordinator/result_check.h"
 #include "coordinator/writer.h"
@@ -91,7 +92,13 @@ class Scheduler {
     }
     next_token_ = static_cast<int64_t>(rng_() >> 12);  // [0, 2^52): far from the 2^53 cap
 
+    std::optional<StrategyStep> first;
+    if (spec_.adaptive()) {
+      method_.emplace(store);
+      first = method_->start(static_cast<int64_t>(jobs_.size()));
+    }
     writer_.emplace(std::move(store));
+    if (first) add_step(std::move(*first));
   }
 
   Summary run(const std::atomic<int>& stop_requests);
@@ -116,7 +123,29 @@ class Scheduler {
     for (const auto& [id, w] : workers_) st.threads += w.threads;
     return st;
   }
-  bool finished() const { return summary_.done + summary_.failed >= summary_.total; }
+  bool finished() const {
+    // A method search waits for its strategy; a job failed for good stops it, since its batch
+    // can never complete (`swarmgrid retry` and a resume go on from there).
+    if (method_) return summary_.failed > 0 || (method_->finished() && all_jobs_finished());
+    return all_jobs_finished();
+  }
+  bool all_jobs_finished() const { return summary_.done + summary_.failed >= summary_.total; }
+  // The jobs of a method search's next batch join the queue; the step goes to the store.
+  void add_step(StrategyStep step) {
+    for (const Job& job : step.jobs) {
+      jobs_.push_back(job);
+      slots_.emplace_back();
+      pending_.push_back(job.index);
+    }
+    summary_.total += static_cast<int64_t>(step.jobs.size());
+    if (step.finished) {
+      const strategy::Incumbent best = method_->strategy().best();
+      say("coordinator: method " + method_->strategy().name() + " finished after " +
+          std::to_string(step.simulations_used) + " simulations; best candidate " +
+          std::to_string(best.id) + " (mean cost over " + std::to_string(best.seeds) + " seeds)");
+    }
+    writer_->step(std::move(step));
+  }
 
   void handle(const proto::Envelope& envelope);
   void on_ready(const std::string& identity, const proto::Ready& ready);
@@ -143,7 +172,8 @@ class Scheduler {
   const Options& options_;
   std::ostream& log_;
   const Spec spec_;
-  const std::vector<Job> jobs_;
+  std::vector<Job> jobs_;  // grows batch by batch in a method search
+  std::optional<MethodSearch> method_;
   std::vector<Slot> slots_;
   std::deque<int64_t> pending_;
   std::map<std::string, Worker> workers_;
@@ -393,7 +423,13 @@ void Scheduler::on_result(Worker& worker, const proto::Result& r) {
   slots_[static_cast<size_t>(job)].state = JobState::done;
   ++summary_.done;
   ++summary_.results;
+  const double cost = record.run.cost;
   writer_->result(std::move(record));
+  if (method_) {
+    if (auto step = method_->record(job, cost, static_cast<int64_t>(jobs_.size()))) {
+      add_step(std::move(*step));
+    }
+  }
 }
 
 void Scheduler::on_error(Worker& worker, const proto::Error& e) {

@@ -11,7 +11,8 @@ Writer::~Writer() {
 }
 
 size_t Writer::waiting() const {
-  return batch_.updates.size() + batch_.results.size() + batch_.workers.size();
+  return batch_.steps.size() + batch_.updates.size() + batch_.results.size() +
+         batch_.workers.size();
 }
 
 void Writer::update(JobUpdate update) {
@@ -29,6 +30,11 @@ void Writer::result(ResultRecord record) {
 void Writer::worker(WorkerSeen seen) {
   std::lock_guard lock(mutex_);
   batch_.workers.push_back(std::move(seen));
+}
+
+void Writer::step(StrategyStep step) {
+  std::lock_guard lock(mutex_);
+  batch_.steps.push_back(std::move(step));
 }
 
 std::optional<std::string> Writer::error() const {

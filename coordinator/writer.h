@@ -29,6 +29,8 @@ class Writer {
   void update(JobUpdate update);
   void result(ResultRecord record);
   void worker(WorkerSeen seen);
+  // A method search's step: committed with (or before) the next updates, in one transaction.
+  void step(StrategyStep step);
 
   // Commits what is waiting, stops the thread, and marks the run ended in the store
   // (Store::close_run). Returns the first error, if any commit failed.

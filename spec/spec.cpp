@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -10,6 +11,7 @@
 #include <stdexcept>
 
 #include "spec/scenario_json.h"
+#include "strategy/strategy.h"
 
 namespace swarmgrid {
 namespace {
@@ -27,7 +29,7 @@ const std::set<std::string> kReservedColumns = {
     "cost",         "d",         "u",           "pc",          "groups_json",
     "wall_seconds", "worker",    "worker_host", "sim_version", "mean_cost",
     "std_cost",     "sem_cost",  "min_cost",    "mean_pc",     "steps",
-    "committed_at"};
+    "committed_at", "batch",     "candidate",   "generation",  "log_mean_cost"};
 
 [[noreturn]] void fail(const std::string& sentence) {
   throw std::invalid_argument(sentence);
@@ -251,6 +253,116 @@ void assign_columns(std::vector<Axis>& axes) {
   }
 }
 
+// "space", "seeds" and "method" of a method search (the axes are parsed, and must be absent).
+void parse_method_search(const json& j, Spec& spec,
+                         const std::map<std::string, FieldKind>& fields) {
+  if (!j.contains("method"))
+    fail("spec key space needs a method (e.g. {\"name\": \"cmaes\", ...}).");
+  if (!j.contains("space")) fail("spec key method needs a space (the fields it searches).");
+  if (!spec.axes.empty()) {
+    fail("spec key axes cannot be combined with a method: a method search proposes its own jobs.");
+  }
+  const json& space = j["space"];
+  if (!space.is_array() || space.empty()) {
+    fail("spec key space must be a non-empty list of {field, min, max}, not " + describe(space) +
+         ".");
+  }
+  std::vector<Axis> columns;  // one single-field axis per space field, to name the columns
+  std::set<std::string> seen;
+  for (size_t i = 0; i < space.size(); ++i) {
+    const std::string where = "space[" + std::to_string(i) + "]";
+    const json& s = space[i];
+    if (!s.is_object()) fail("spec key " + where + " must be an object, not " + describe(s) + ".");
+    check_keys(s, where, {"field", "min", "max", "column"});
+    for (const char* k : {"field", "min", "max"}) {
+      if (!s.contains(k)) fail("spec key " + where + "." + k + " is missing.");
+    }
+    SpaceField f;
+    if (!s["field"].is_string()) fail("spec key " + where + ".field must be a string.");
+    f.axis.field = s["field"].get<std::string>();
+    auto known = fields.find(f.axis.field);
+    if (known == fields.end()) {
+      fail("spec key " + where + ".field names no scenario key \"" + f.axis.field +
+           "\" (fields: " + known_fields(fields) + ").");
+    }
+    if (known->second != FieldKind::real) {
+      fail("spec key " + where + ".field " + f.axis.field +
+           " is not a real-valued field; a method searches real fields only.");
+    }
+    if (!seen.insert(f.axis.field).second) {
+      fail("spec key " + where + ".field lists " + f.axis.field + " a second time.");
+    }
+    f.axis.kind = FieldKind::real;
+    for (const char* k : {"min", "max"}) {
+      if (!s[k].is_number()) fail("spec key " + where + "." + k + " must be a number.");
+    }
+    f.min = s["min"].get<double>();
+    f.max = s["max"].get<double>();
+    if (!(std::isfinite(f.min) && std::isfinite(f.max) && f.min < f.max)) {
+      fail("spec key " + where + " needs finite min < max.");
+    }
+    for (double v : {f.min, f.max}) {
+      json overrides = json::object();
+      set_path(overrides, f.axis.field, v);
+      try {
+        (void)scenario_from_json(overrides, spec.base);
+      } catch (const std::invalid_argument& e) {
+        fail("spec key " + where + " bound " + Decimal::from_double(v).str() +
+             " is invalid: " + e.what());
+      }
+    }
+    if (s.contains("column")) {
+      if (!s["column"].is_string()) fail("spec key " + where + ".column must be a string.");
+      f.axis.column = s["column"].get<std::string>();
+    }
+    columns.push_back(Axis{{f.axis}});
+    spec.space.push_back(std::move(f));
+  }
+  assign_columns(columns);
+  for (size_t i = 0; i < columns.size(); ++i)
+    spec.space[i].axis.column = columns[i].fields[0].column;
+
+  if (!j.contains("seeds")) {
+    fail(
+        "spec key seeds is missing (the range the method draws from: {\"first\": F, "
+        "\"count\": C}, or a count N for 1..N).");
+  }
+  const json& seeds = j["seeds"];
+  if (seeds.is_number_integer() && seeds.get<int64_t>() >= 1) {
+    spec.seed_first = 1;
+    spec.seed_count = seeds.get<uint64_t>();
+  } else if (seeds.is_object()) {
+    check_keys(seeds, "seeds", {"first", "count"});
+    for (const char* k : {"first", "count"}) {
+      if (!seeds.contains(k) || !seeds[k].is_number_integer() || seeds[k].get<int64_t>() < 0) {
+        fail(std::string("spec key seeds.") + k + " must be a whole number >= 0.");
+      }
+    }
+    spec.seed_first = seeds["first"].get<uint64_t>();
+    spec.seed_count = seeds["count"].get<uint64_t>();
+    if (spec.seed_count < 1) fail("spec key seeds.count must be at least 1.");
+  } else {
+    fail(
+        "spec key seeds of a method search must be a range {\"first\": F, \"count\": C} or a "
+        "count, not " +
+        describe(seeds) + ".");
+  }
+  const auto limit = static_cast<uint64_t>(std::numeric_limits<int64_t>::max());
+  if (spec.seed_first > limit || spec.seed_count > limit - spec.seed_first) {
+    fail("spec key seeds must stay below 2^63.");
+  }
+
+  const json& method = j["method"];
+  if (!method.is_object()) fail("spec key method must be an object, not " + describe(method) + ".");
+  spec.method = method;
+  try {
+    (void)strategy::make_strategy(method, search_box(spec),
+                                  strategy::SeedRange{spec.seed_first, spec.seed_count});
+  } catch (const std::invalid_argument& e) {
+    fail("spec " + std::string(e.what()));
+  }
+}
+
 std::string prefix(std::string_view origin, const std::string& message) {
   if (origin.empty()) return message;
   return std::string(origin) + ": " + message;
@@ -311,6 +423,7 @@ bool operator<(const Value& a, const Value& b) {
 // ---- Spec -------------------------------------------------------------------------------
 
 int64_t Spec::cells() const {
+  if (adaptive()) return 0;
   int64_t n = 1;
   for (const Axis& a : axes) n *= static_cast<int64_t>(a.size());
   return n;
@@ -321,6 +434,7 @@ std::vector<const AxisField*> Spec::fields() const {
   for (const Axis& a : axes) {
     for (const AxisField& f : a.fields) out.push_back(&f);
   }
+  for (const SpaceField& s : space) out.push_back(&s.axis);
   return out;
 }
 
@@ -334,9 +448,9 @@ const AxisField* Spec::find_field(std::string_view wanted) const {
 Spec parse_spec(const nlohmann::json& j, std::string_view origin) {
   try {
     if (!j.is_object()) fail("a spec must be a JSON object, not " + describe(j) + ".");
-    check_keys(
-        j, "",
-        {"name", "description", "scenario", "axes", "seeds", "series_every", "cells", "jobs"});
+    check_keys(j, "",
+               {"name", "description", "scenario", "axes", "seeds", "series_every", "cells", "jobs",
+                "space", "method"});
     Spec spec;
     if (!j.contains("name")) fail("spec key name is missing.");
     if (!j["name"].is_string())
@@ -409,10 +523,11 @@ Spec parse_spec(const nlohmann::json& j, std::string_view origin) {
       }
       assign_columns(spec.axes);
     }
-    if (!j.contains("seeds"))
+    if (j.contains("method") || j.contains("space")) {
+      parse_method_search(j, spec, fields);
+    } else if (!j.contains("seeds")) {
       fail("spec key seeds is missing (a count N for seeds 1..N, or a list).");
-    const json& seeds = j["seeds"];
-    if (seeds.is_number_integer()) {
+    } else if (const json& seeds = j["seeds"]; seeds.is_number_integer()) {
       const int64_t n = seeds.get<int64_t>();
       if (n < 1 || n > kMaxSeeds) {
         fail("spec key seeds must be a count from 1 to 1000000, not " + seeds.dump() + ".");
@@ -532,6 +647,18 @@ nlohmann::json spec_to_json(const Spec& spec) {
       axes.push_back(field_json(axis.fields.front()));
     }
   }
+  if (spec.adaptive()) {
+    json space = json::array();
+    for (const SpaceField& f : spec.space) {
+      space.push_back(
+          {{"field", f.axis.field}, {"min", f.min}, {"max", f.max}, {"column", f.axis.column}});
+    }
+    j["space"] = std::move(space);
+    j["method"] = spec.method;
+    j["seeds"] = {{"first", spec.seed_first}, {"count", spec.seed_count}};
+    if (spec.series_every > 0) j["series_every"] = spec.series_every;
+    return j;
+  }
   j["axes"] = std::move(axes);
   bool contiguous = true;
   for (size_t i = 0; i < spec.seeds.size(); ++i) contiguous = contiguous && spec.seeds[i] == i + 1;
@@ -612,6 +739,16 @@ std::vector<Job> enumerate_jobs(const Spec& spec) {
   return out;
 }
 
+strategy::Box search_box(const Spec& spec) {
+  strategy::Box box;
+  for (const SpaceField& f : spec.space) {
+    box.lo.push_back(f.min);
+    box.hi.push_back(f.max);
+  }
+  box.decimals = kSpaceDecimals;
+  return box;
+}
+
 std::string job_key(const Spec& spec, std::span<const Value> values, uint64_t seed) {
   std::string key;
   const auto fields = spec.fields();
@@ -645,6 +782,24 @@ std::string spec_change_error(const Spec& stored, const Spec& given) {
   if (stored.name != given.name) {
     return "the search name differs (stored \"" + stored.name + "\", given \"" + given.name +
            "\").";
+  }
+  if (stored.adaptive() != given.adaptive()) {
+    return stored.adaptive() ? "the stored search is a method search and the given spec a grid."
+                             : "the stored search is a grid and the given spec a method search.";
+  }
+  if (stored.adaptive()) {
+    // A method's decisions depend on everything it was given: nothing may change.
+    const json a = spec_to_json(stored), b = spec_to_json(given);
+    for (const char* key : {"scenario", "space", "method", "seeds", "series_every"}) {
+      const json none;
+      const json& x = a.contains(key) ? a[key] : none;
+      const json& y = b.contains(key) ? b[key] : none;
+      if (x != y) {
+        return std::string("spec key ") + key + " differs (stored " + x.dump() + ", given " +
+               y.dump() + "); a method search cannot be changed or extended.";
+      }
+    }
+    return {};
   }
   // Base scenario: fields swept by the axes are overridden in every job, so only the others
   // must agree.
@@ -705,7 +860,7 @@ std::string spec_change_error(const Spec& stored, const Spec& given) {
 }
 
 bool spec_extends(const Spec& stored, const Spec& given) {
-  if (!spec_change_error(stored, given).empty()) return false;
+  if (stored.adaptive() || !spec_change_error(stored, given).empty()) return false;
   if (given.seeds.size() != stored.seeds.size()) return true;
   for (size_t i = 0; i < stored.axes.size(); ++i) {
     if (given.axes[i].size() != stored.axes[i].size()) return true;

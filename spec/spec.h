@@ -14,6 +14,7 @@
 
 #include "common/decimal.h"
 #include "sim/scenario.h"
+#include "strategy/strategy.h"
 
 namespace swarmgrid {
 
@@ -57,6 +58,17 @@ struct Axis {
   bool zipped() const { return fields.size() > 1; }
 };
 
+// A searched field of a method search: a real scenario field and its bounds.
+struct SpaceField {
+  AxisField axis;  // field, column and kind (always real); no values
+  double min = 0;
+  double max = 0;
+};
+
+// Candidates of a method search are rounded to this many decimals, so that each one is exactly
+// the decimal its jobs carry (1e-6 of full wheel speed is far below the motor noise).
+inline constexpr int kSpaceDecimals = 6;
+
 struct Spec {
   std::string name;             // [A-Za-z0-9._-]+
   std::string description;      // free text, optional
@@ -65,9 +77,19 @@ struct Spec {
   std::vector<uint64_t> seeds;  // distinct; "seeds": N means 1..N
   double series_every = 0;      // simulated seconds between time-series rows; 0: no series
 
-  int64_t cells() const;  // product of the axis sizes (1 with no axes)
+  // A method search (docs/spec.md "Method searches"): instead of axes, a method
+  // (strategy/strategy.h) proposes the jobs batch by batch over `space`, drawing its seeds in
+  // order from seed_first .. seed_first + seed_count - 1; `seeds` stays empty. A grid has a
+  // null method and no space.
+  std::vector<SpaceField> space;
+  nlohmann::json method;
+  uint64_t seed_first = 0;
+  uint64_t seed_count = 0;
+  bool adaptive() const { return !method.is_null(); }
+
+  int64_t cells() const;  // product of the axis sizes (1 with no axes; 0 for a method search)
   int64_t jobs() const { return cells() * static_cast<int64_t>(seeds.size()); }
-  // Every swept field in spec order (zipped fields in their zip order).
+  // Every swept field in spec order (zipped fields in their zip order), then the space's fields.
   std::vector<const AxisField*> fields() const;
   // The field whose `field` or `column` equals `name`, nullptr when none.
   const AxisField* find_field(std::string_view name) const;
@@ -109,7 +131,9 @@ struct Job {
   uint64_t seed = 0;
 };
 
-std::vector<Job> enumerate_jobs(const Spec& spec);
+std::vector<Job> enumerate_jobs(const Spec& spec);  // none for a method search
+// The box a method search searches (its space), candidates rounded to kSpaceDecimals.
+strategy::Box search_box(const Spec& spec);
 // Job `index` of enumerate_jobs(spec) without building the others. Throws std::out_of_range.
 Job job_at(const Spec& spec, int64_t index);
 // Canonical identity of a job: "controller.vl2=-0.9;controller.vr2=1;seed=3" (fields in spec

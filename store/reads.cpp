@@ -263,4 +263,65 @@ std::vector<SeriesPoint> Store::series_points() {
   return out;
 }
 
+std::optional<StepRow> Store::last_step() {
+  if (!spec_.adaptive()) return std::nullopt;
+  Statement q(db_,
+              "SELECT step, first_job, jobs, finished, state_json FROM strategy_states "
+              "ORDER BY step DESC LIMIT 1");
+  if (!q.step()) return std::nullopt;
+  StepRow row;
+  row.step = q.col_int(0);
+  row.first_job = q.col_int(1);
+  row.jobs = q.col_int(2);
+  row.finished = q.col_int(3) != 0;
+  try {
+    row.state = json::parse(q.col_text(4));
+  } catch (const json::exception&) {
+    throw std::runtime_error(path_ + ": the stored strategy state of step " +
+                             std::to_string(row.step) + " is not valid JSON.");
+  }
+  return row;
+}
+
+std::vector<std::pair<int64_t, double>> Store::costs(int64_t first_job, int64_t count) {
+  std::vector<std::pair<int64_t, double>> out;
+  Statement q(db_,
+              "SELECT job_id, cost FROM results WHERE job_id >= ?1 AND job_id < ?2 ORDER BY "
+              "job_id");
+  q.bind(1, first_job).bind(2, first_job + count);
+  while (q.step()) out.emplace_back(q.col_int(0), q.col_double(1));
+  return out;
+}
+
+std::vector<CandidateSample> Store::candidate_samples() {
+  std::vector<CandidateSample> out;
+  if (!spec_.adaptive()) return out;
+  const auto fields = spec_.fields();
+  std::string cols;
+  for (const AxisField* f : fields) cols += "c." + quote_ident(f->column) + ", ";
+  Statement q(db_, "SELECT c.id, " + cols +
+                       "c.generation, c.phase, r.cost FROM candidates c JOIN jobs j ON "
+                       "j.candidate = c.id JOIN results r ON r.job_id = j.id ORDER BY c.id, j.id");
+  const auto nf = static_cast<int>(fields.size());
+  while (q.step()) {
+    CandidateSample s;
+    s.candidate = q.col_int(0);
+    for (int i = 0; i < nf; ++i) s.values.push_back(axis_value(q, i + 1, FieldKind::real));
+    s.generation = q.col_int(nf + 1);
+    s.phase = q.col_text(nf + 2);
+    s.cost = q.col_double(nf + 3);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+std::optional<int64_t> Store::strategy_best() {
+  if (!spec_.adaptive()) return std::nullopt;
+  Statement q(db_,
+              "SELECT best_candidate FROM strategy_states WHERE best_candidate IS NOT NULL "
+              "ORDER BY step DESC LIMIT 1");
+  if (!q.step()) return std::nullopt;
+  return q.col_int(0);
+}
+
 }  // namespace swarmgrid

@@ -14,12 +14,40 @@ std::string quote_ident(const std::string& name) {
 }
 
 std::string schema_sql(const Spec& spec) {
-  std::string axis_columns, axis_select;
+  std::string axis_columns, axis_select, space_columns;
   for (const AxisField* f : spec.fields()) {
     axis_columns += "  " + quote_ident(f->column) + " " + column_type(f->kind) + " NOT NULL,\n";
     axis_select += "j." + quote_ident(f->column) + ", ";
+    space_columns += "  " + quote_ident(f->column) + " REAL NOT NULL,\n";
   }
-  return R"(
+  // A method search's jobs belong to a batch and a candidate; the strategy's state after every
+  // completed batch is kept, so that a restarted coordinator resumes from it.
+  std::string method_tables;
+  if (spec.adaptive()) {
+    axis_columns +=
+        "  batch INTEGER NOT NULL,\n  candidate INTEGER NOT NULL REFERENCES candidates(id),\n";
+    axis_select += "j.batch, j.candidate, ";
+    method_tables = R"(CREATE TABLE candidates (
+  id INTEGER PRIMARY KEY,
+  batch INTEGER NOT NULL,
+  generation INTEGER NOT NULL,
+  phase TEXT NOT NULL,
+)" + space_columns + R"(  added_by_run INTEGER NOT NULL REFERENCES provenance(id)
+);
+CREATE TABLE strategy_states (
+  step INTEGER PRIMARY KEY,
+  first_job INTEGER NOT NULL,
+  jobs INTEGER NOT NULL,
+  finished INTEGER NOT NULL,
+  simulations_used INTEGER NOT NULL,
+  best_candidate INTEGER,
+  state_json TEXT NOT NULL,
+  created_at REAL NOT NULL,
+  run_id INTEGER NOT NULL REFERENCES provenance(id)
+);
+)";
+  }
+  return method_tables + R"(
 CREATE TABLE searches (
   id INTEGER PRIMARY KEY CHECK (id = 1),
   name TEXT NOT NULL,

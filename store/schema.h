@@ -31,6 +31,10 @@ std::string quote_ident(const std::string& name);
 //               and pc_groups_json.
 //   workers     every worker seen: id, host, threads, versions, first_seen, last_seen.
 //   job_results a view joining jobs with their results.
+// A method search (spec.adaptive()) adds batch and candidate columns to jobs and two tables:
+//   candidates       one row per candidate: id, batch, generation, phase, its space values.
+//   strategy_states  the strategy after every completed batch: step, its batch's first_job and
+//                    jobs, finished, simulations_used, best_candidate, state_json.
 // Times are Unix seconds (REAL). The statement is one text, table by table, so that it reads
 // as the schema itself; that is why it is longer than a function should be.
 std::string schema_sql(const Spec& spec);

@@ -205,8 +205,41 @@ struct StoreAccess {
     return parse_spec(j, path + " (stored spec)");
   }
 
+  // A method search's jobs: their values are in the space columns (decimals of
+  // kSpaceDecimals places, so the doubles give the decimals back).
+  static void load_method_jobs(Store& s) {
+    std::string cols;
+    for (const AxisField* f : s.spec_.fields()) cols += ", " + quote_ident(f->column);
+    s.jobs_.clear();
+    s.keys_.clear();
+    Statement q(s.db_, "SELECT id, key, seed, candidate" + cols + " FROM jobs ORDER BY id");
+    while (q.step()) {
+      Job job;
+      job.index = q.col_int(0);
+      job.seed = static_cast<uint64_t>(q.col_int(2));
+      const int64_t candidate = q.col_int(3);
+      for (size_t i = 0; i < s.spec_.fields().size(); ++i) {
+        job.values.push_back(
+            Value::of(Decimal::from_double(q.col_double(static_cast<int>(i) + 4))));
+      }
+      const std::string key = q.col_text(1);
+      if (job.index != static_cast<int64_t>(s.jobs_.size()) ||
+          key != method_job_key(s.spec_, candidate, job)) {
+        throw std::runtime_error(s.path_ + ": job " + std::to_string(job.index) + " (" + key +
+                                 ") does not match its stored values.");
+      }
+      s.keys_.emplace_back(key, job.index);
+      s.jobs_.push_back(std::move(job));
+    }
+    std::sort(s.keys_.begin(), s.keys_.end());
+  }
+
   // jobs_ from the jobs table, matched to `spec`'s enumeration through the job keys.
   static void load_jobs(Store& s) {
+    if (s.spec_.adaptive()) {
+      load_method_jobs(s);
+      return;
+    }
     std::unordered_map<std::string, Job> by_key;
     for (Job& job : enumerate_jobs(s.spec_)) {
       std::string key = job_key(s.spec_, job);
@@ -481,11 +514,13 @@ void Store::close_run() {
   Transaction tx(db_);
   Statement end(db_, "UPDATE provenance SET ended_at = ?1 WHERE id = ?2");
   end.bind(1, now).bind(2, run_id_).run();
-  Statement fin(
-      db_,
-      "UPDATE searches SET updated_at = ?1, finished_at = CASE WHEN EXISTS (SELECT 1 FROM "
-      "jobs WHERE state IN ('pending', 'leased')) THEN NULL ELSE COALESCE(finished_at, ?1) "
-      "END WHERE id = 1");
+  // A method search has finished when its strategy has, not merely between two batches.
+  const std::string unfinished =
+      spec_.adaptive() ? " OR NOT EXISTS (SELECT 1 FROM strategy_states WHERE finished = 1)" : "";
+  Statement fin(db_,
+                "UPDATE searches SET updated_at = ?1, finished_at = CASE WHEN EXISTS (SELECT 1 "
+                "FROM jobs WHERE state IN ('pending', 'leased'))" +
+                    unfinished + " THEN NULL ELSE COALESCE(finished_at, ?1) END WHERE id = 1");
   fin.bind(1, now).run();
   tx.commit();
   run_id_ = 0;

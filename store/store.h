@@ -97,13 +97,49 @@ struct JobUpdate {
   std::string text;
 };
 
+// A candidate of a method search (candidates table): a point of the spec's space.
+struct CandidateRecord {
+  int64_t id = 0;             // the strategy's candidate id
+  int64_t batch = 0;          // the batch that first ran it
+  int64_t generation = 0;     // CMA-ES generation or race iteration of that batch
+  std::string phase;          // "generation", "race", "final race", "random"
+  std::vector<Value> values;  // one per space field (spec.fields() order)
+};
+
+// One step of a method search (strategy_states table): the strategy's state after `step`
+// completed batches, with the candidates that first appear in its next batch and that batch's
+// jobs (none once the strategy has finished). Store::commit writes the steps of a Batch before
+// anything else of it, so its lease updates and results may name the new jobs.
+struct StrategyStep {
+  int64_t step = 0;  // completed batches so far; also the index of the batch it proposes
+  nlohmann::json state;
+  bool finished = false;
+  int64_t simulations_used = 0;
+  int64_t best_candidate = -1;  // the strategy's incumbent, -1 before any
+  std::vector<CandidateRecord> candidates;
+  std::vector<Job> jobs;                // Job::index = store id, consecutive from jobs().size()
+  std::vector<int64_t> job_candidates;  // the candidate of each job
+};
+
+// The latest stored step of a method search.
+struct StepRow {
+  int64_t step = 0;
+  int64_t first_job = 0;  // store id of its batch's first job (jobs are in batch job order)
+  int64_t jobs = 0;       // how many jobs its batch has
+  bool finished = false;
+  nlohmann::json state;
+};
+
 // Everything the writer thread has gathered since its last commit; Store::commit writes it in
 // ONE transaction: all of it or (on an exception) none of it.
 struct Batch {
-  std::vector<JobUpdate> updates;     // applied first, in order
+  std::vector<StrategyStep> steps;    // applied first (method searches): new jobs
+  std::vector<JobUpdate> updates;     // then updates, in order
   std::vector<ResultRecord> results;  // then results (job → done)
   std::vector<WorkerSeen> workers;    // then worker upserts
-  bool empty() const { return updates.empty() && results.empty() && workers.empty(); }
+  bool empty() const {
+    return steps.empty() && updates.empty() && results.empty() && workers.empty();
+  }
 };
 
 struct BatchReport {
@@ -175,6 +211,15 @@ struct AxisPin {
 // The cost of one result at its (x, y) axis values.
 struct CostSample {
   Value x, y;
+  double cost = 0;
+};
+
+// One result of a method search with its candidate (candidates table).
+struct CandidateSample {
+  int64_t candidate = 0;
+  std::vector<Value> values;  // the candidate's, one per space field
+  int64_t generation = 0;
+  std::string phase;
   double cost = 0;
 };
 
@@ -275,10 +320,21 @@ class Store {
   // Every series row, by job id then time.
   std::vector<SeriesPoint> series_points();
 
+  // Method searches. The latest step, none before the first was committed.
+  std::optional<StepRow> last_step();
+  // The cost of each job first_job .. first_job + count - 1 that has a result, by store id.
+  std::vector<std::pair<int64_t, double>> costs(int64_t first_job, int64_t count);
+  // Every result with its candidate, by candidate id then job id (job order).
+  std::vector<CandidateSample> candidate_samples();
+  // The candidate the latest step names as the strategy's answer, if any.
+  std::optional<int64_t> strategy_best();
+
  private:
   Store() = default;
   void close_noexcept();
   std::unique_ptr<store_sql::HotStatements> stmts_;  // the hot paths' (store/prepared.h)
+  void write_steps(const std::vector<StrategyStep>& steps, double now,
+                   std::vector<std::pair<std::string, int64_t>>& new_keys);
   sqlite3* db_ = nullptr;
   int lock_fd_ = -1;
   std::string path_;
@@ -291,5 +347,8 @@ class Store {
   int64_t run_id_ = 0;
 };
 
+// The job key of a method search: "candidate=C;" and the job_key of its values and seed (two
+// candidates may coincide, e.g. both projected onto the same corner of the box).
+std::string method_job_key(const Spec& spec, int64_t candidate, const Job& job);
 
 }  // namespace swarmgrid

@@ -48,7 +48,19 @@ BatchReport Store::commit(const Batch& batch) {
   if (!writable_ || !stmts_) throw std::logic_error("commit on a read-only store");
   BatchReport report;
   if (batch.empty()) return report;
-  const auto njobs = static_cast<int64_t>(jobs_.size());
+  if (!batch.steps.empty() && !spec_.adaptive()) {
+    throw std::logic_error("strategy steps committed to a grid search");
+  }
+  int64_t njobs = static_cast<int64_t>(jobs_.size());
+  for (const StrategyStep& step : batch.steps) {
+    for (const Job& job : step.jobs) {
+      if (job.index != njobs++)
+        throw std::logic_error("a strategy step's job ids do not follow on");
+    }
+    if (step.job_candidates.size() != step.jobs.size()) {
+      throw std::logic_error("a strategy step needs one candidate per job");
+    }
+  }
   auto check_id = [&](int64_t id) {
     if (id < 0 || id >= njobs) {
       throw std::invalid_argument("job " + std::to_string(id) + " is not a job of search \"" +
@@ -71,6 +83,8 @@ BatchReport Store::commit(const Batch& batch) {
   const double now = unix_now();
   HotStatements& st = *stmts_;
   Transaction tx(db_);
+  std::vector<std::pair<std::string, int64_t>> new_keys;
+  if (!batch.steps.empty()) write_steps(batch.steps, now, new_keys);
   for (const JobUpdate& u : batch.updates) {
     switch (u.kind) {
       case JobUpdate::lease:
@@ -118,7 +132,73 @@ BatchReport Store::commit(const Batch& batch) {
   }
   st.touch.bind(1, now).run();
   tx.commit();
+  // Only now, with the rows safely written, does the store know the new jobs.
+  for (const StrategyStep& step : batch.steps) {
+    for (const Job& job : step.jobs) jobs_.push_back(job);
+  }
+  if (!new_keys.empty()) {
+    keys_.insert(keys_.end(), new_keys.begin(), new_keys.end());
+    std::sort(keys_.begin(), keys_.end());
+  }
   return report;
+}
+
+std::string method_job_key(const Spec& spec, int64_t candidate, const Job& job) {
+  return "candidate=" + std::to_string(candidate) + ";" + job_key(spec, job);
+}
+
+void Store::write_steps(const std::vector<StrategyStep>& steps, double now,
+                        std::vector<std::pair<std::string, int64_t>>& new_keys) {
+  const auto fields = spec_.fields();
+  std::string cols, params, job_params;
+  for (size_t i = 0; i < fields.size(); ++i) {
+    cols += ", " + quote_ident(fields[i]->column);
+    params += ", ?" + std::to_string(i + 6);
+    job_params += ", ?" + std::to_string(i + 7);
+  }
+  Statement candidate(db_, "INSERT INTO candidates (id, batch, generation, phase, added_by_run" +
+                               cols + ") VALUES (?1, ?2, ?3, ?4, ?5" + params + ")");
+  Statement job(db_, "INSERT INTO jobs (id, key, seed, batch, candidate, added_by_run" + cols +
+                         ") VALUES (?1, ?2, ?3, ?4, ?5, ?6" + job_params + ")");
+  Statement state(db_,
+                  "INSERT INTO strategy_states (step, first_job, jobs, finished, "
+                  "simulations_used, best_candidate, state_json, created_at, run_id) VALUES (?1, "
+                  "?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+  int64_t next_id = static_cast<int64_t>(jobs_.size());
+  for (const StrategyStep& step : steps) {
+    for (const CandidateRecord& c : step.candidates) {
+      candidate.bind(1, c.id).bind(2, c.batch).bind(3, c.generation).bind(4, c.phase);
+      candidate.bind(5, run_id_);
+      for (size_t i = 0; i < fields.size(); ++i) {
+        bind_axis_value(candidate, static_cast<int>(i) + 6, c.values.at(i), FieldKind::real);
+      }
+      candidate.run();
+    }
+    for (size_t k = 0; k < step.jobs.size(); ++k) {
+      const Job& j = step.jobs[k];
+      const std::string key = method_job_key(spec_, step.job_candidates[k], j);
+      job.bind(1, j.index).bind(2, key).bind(3, static_cast<int64_t>(j.seed));
+      job.bind(4, step.step).bind(5, step.job_candidates[k]).bind(6, run_id_);
+      for (size_t i = 0; i < fields.size(); ++i) {
+        bind_axis_value(job, static_cast<int>(i) + 7, j.values.at(i), FieldKind::real);
+      }
+      job.run();
+      new_keys.emplace_back(key, j.index);
+    }
+    state.bind(1, step.step).bind(2, step.jobs.empty() ? next_id : step.jobs.front().index);
+    state.bind(3, static_cast<int64_t>(step.jobs.size())).bind(4, step.finished ? 1 : 0);
+    state.bind(5, step.simulations_used);
+    if (step.best_candidate >= 0) {
+      state.bind(6, step.best_candidate);
+    } else {
+      state.bind_null(6);
+    }
+    state.bind(7, step.state.dump()).bind(8, now).bind(9, run_id_);
+    state.run();
+    next_id += static_cast<int64_t>(step.jobs.size());
+  }
+  Statement count(db_, "UPDATE searches SET jobs = ?1 WHERE id = 1");
+  count.bind(1, next_id).run();
 }
 
 void Store::lease(int64_t job_id, const std::string& holder) {
