@@ -2,6 +2,7 @@
 # built `swarmgrid` binary.
 add_subdirectory(cli)
 add_subdirectory(service)
+add_subdirectory(method)
 add_subdirectory(faults)
 add_subdirectory(security)
 add_subdirectory(deploy)
