@@ -359,7 +359,8 @@ void parse_method_search(const json& j, Spec& spec,
     (void)strategy::make_strategy(method, search_box(spec),
                                   strategy::SeedRange{spec.seed_first, spec.seed_count});
   } catch (const std::invalid_argument& e) {
-    fail("spec " + std::string(e.what()));
+    const std::string what = e.what();
+    fail(what.starts_with("method key") ? "spec " + what : what);
   }
 }
 

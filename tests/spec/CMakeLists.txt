@@ -1,6 +1,6 @@
 # The search model: specs, presets, job enumeration, scenario JSON, and the published results
 # (jobs of the paper presets rerun bit for bit).
-foreach(name spec_test scenario_json_test published_results_test)
+foreach(name spec_test method_spec_test scenario_json_test published_results_test)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE swarmgrid_spec swarmgrid_sim swarmgrid_test_support
                                         GTest::gtest_main)
