@@ -3,4 +3,4 @@
 add_executable(method_search_test method_search_test.cpp)
 target_link_libraries(method_search_test PRIVATE swarmgrid_test_support SQLite::SQLite3
                                                  nlohmann_json::nlohmann_json GTest::gtest_main)
-gtest_discover_tests(method_search_test PROPERTIES LABELS "service;method" TIMEOUT 300)
+gtest_discover_tests(method_search_test PROPERTIES LABELS service TIMEOUT 300)
