@@ -17,8 +17,8 @@ namespace {
 nlohmann::ordered_json ordered_spec(const Spec& spec) {
   const nlohmann::json j = spec_show_json(spec);
   nlohmann::ordered_json out;
-  for (const char* key :
-       {"name", "description", "scenario", "axes", "seeds", "series_every", "cells", "jobs"}) {
+  for (const char* key : {"name", "description", "scenario", "axes", "space", "method", "seeds",
+                          "series_every", "cells", "jobs"}) {
     if (!j.contains(key)) continue;
     if (std::string(key) == "scenario") {
       out[key] = scenario_to_ordered_json(spec.base);

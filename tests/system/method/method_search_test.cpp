@@ -173,6 +173,22 @@ TEST(MethodSearch, ResumesAfterSigkillWithTheSameProposalsAndBest) {
   EXPECT_EQ(a.out, b.out);
 }
 
+TEST(MethodSearch, SpecShowPrintsTheMethodSearchInFull) {
+  TempDir dir;
+  write_file(dir / "spec.json", method_spec(kCmaes));
+  const Captured shown = run_captured({"spec", "show", dir.file("spec.json")}, dir.path());
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  const nlohmann::json j = nlohmann::json::parse(shown.out);
+  EXPECT_EQ(j.at("space").size(), 6u);
+  EXPECT_EQ(j.at("method").at("name"), "cmaes");
+  EXPECT_EQ(j.at("seeds"), (nlohmann::json{{"first", 1000001}, {"count", 100000}}));
+  EXPECT_EQ(j.at("jobs"), 0);
+  // What it prints is itself a spec that runs the same search.
+  write_file(dir / "shown.json", shown.out);
+  const Captured again = run_captured({"spec", "show", dir.file("shown.json")}, dir.path());
+  EXPECT_EQ(again.out, shown.out);
+}
+
 TEST(MethodSearch, ASpecChangeOnResumeIsRefused) {
   TempDir dir;
   write_file(dir / "spec.json", method_spec(kCmaes));
