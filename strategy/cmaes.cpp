@@ -374,12 +374,12 @@ std::unique_ptr<Strategy> make_cmaes(Common common, const nlohmann::json& method
                       "final_race_candidates", "final_race_block", "confidence"});
   const int n = common.box.dim();
   const auto lambda_default = static_cast<int64_t>(4 + std::floor(3 * std::log(n)));
-  const int64_t lambda = int_param(common, "lambda", lambda_default, 2, 100000);
+  const int64_t lambda = int_param(common, "lambda", lambda_default, 2, 10000);
   real_param(common, "sigma0", 0.25, 1e-6, 10);
   const int64_t seeds_min = int_param(common, "seeds_min", 5, 1, 1000000);
   int_param(common, "seeds_max", std::max<int64_t>(30, seeds_min), seeds_min, 1000000);
   real_param(common, "final_race_fraction", 0.15, 0, 0.9);
-  int_param(common, "final_race_candidates", 10, 1, 100000);
+  int_param(common, "final_race_candidates", 10, 1, 1000);
   int_param(common, "final_race_block", 5, 1, 1000000);
   real_param(common, "confidence", 0.95, 0.5, 0.999999);
   VectorXd x0(n);

@@ -179,8 +179,9 @@ Common make_common(const json& method, const Box& box, const SeedRange& seeds) {
   common.box = box;
   common.seeds = seeds;
   if (!method.contains("budget") || !method["budget"].is_number_integer() ||
-      method["budget"].get<int64_t>() < 1) {
-    throw std::invalid_argument("method key budget must be a positive integer (simulations).");
+      method["budget"].get<int64_t>() < 1 || method["budget"].get<int64_t>() > kMaxBudget) {
+    throw std::invalid_argument(
+        "method key budget must be a whole number of simulations from 1 to 10000000.");
   }
   common.budget = method["budget"].get<int64_t>();
   const int64_t seed = int_param(common, "seed", 1, 0, INT64_MAX);

@@ -15,6 +15,10 @@
 
 namespace swarmgrid::strategy::detail {
 
+// The largest budget a method takes (750 times the paper's grid): it bounds what one batch
+// can allocate.
+inline constexpr int64_t kMaxBudget = 10'000'000;
+
 struct Common {
   std::string method;
   nlohmann::json params;  // the method object with every default filled in

@@ -17,6 +17,9 @@ struct Elite {
   std::vector<double> sd;
 };
 
+// At most this many candidates start a race (irace has no cap; this one only bounds memory).
+constexpr int64_t kMaxRaceCandidates = 100'000;
+
 class IteratedRace final : public Strategy {
  public:
   explicit IteratedRace(Common common) : c_(std::move(common)) {
@@ -79,7 +82,8 @@ class IteratedRace final : public Strategy {
     // while the budget allows a race with at least one new candidate).
     const int64_t share = (c_.budget - c_.used) / std::max<int64_t>(1, iterations_ - j + 1);
     const int64_t first_test = block_ * first_test_blocks_;
-    const int64_t wanted = share / (first_test + block_ * std::min<int64_t>(5, j));
+    const int64_t wanted =
+        std::min(kMaxRaceCandidates, share / (first_test + block_ * std::min<int64_t>(5, j)));
     const auto n_elites = static_cast<int64_t>(elites_.size());
     const int64_t n_new = std::max<int64_t>(0, wanted - n_elites);
     if (n_new < 1) {

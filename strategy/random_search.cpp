@@ -85,7 +85,7 @@ class RandomSearch final : public Strategy {
 std::unique_ptr<Strategy> make_random(Common common, const nlohmann::json& method) {
   check_keys(method, {"seeds_per_candidate", "batch"});
   const int64_t per = int_param(common, "seeds_per_candidate", 10, 1, 1000000);
-  int_param(common, "batch", 20, 1, 1000000);
+  int_param(common, "batch", 20, 1, 100000);
   if (common.budget < per) {
     throw std::invalid_argument("method key budget must be at least seeds_per_candidate.");
   }

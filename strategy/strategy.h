@@ -19,7 +19,8 @@
 // simulation. The strategy's own random numbers come from strategy/rng.h seeded by the method's
 // "seed".
 //
-// Methods (JSON "method" objects; every key but "name" and "budget" is optional):
+// Methods (JSON "method" objects; every key but "name" and "budget" is optional; budget from 1
+// to 10,000,000 simulations):
 //
 //   {"name": "random", "budget": B, "seed": 1, "seeds_per_candidate": 10, "batch": 20}
 //     Uniform random candidates in the box, `batch` per batch; every candidate of the whole
@@ -53,10 +54,10 @@
 //     Stützle 2016, "The irace package: Iterated racing for automatic algorithm configuration",
 //     Operations Research Perspectives 3). Iteration j of N gets B_j = (B - used) / (N - j + 1)
 //     simulations and N_j = floor(B_j / (first_test + block * min(5, j))) candidates (first_test
-//     = block * first_test_blocks seeds), the survivors of the previous race (elites) among
-//     them. A race runs its alive candidates block by block (block seeds each, fresh seeds per
-//     block, every alive candidate on the same seeds); from first_test_blocks blocks on, after
-//     every block, the Friedman test with Conover's post-test (Wilcoxon with two left) at
+//     = block * first_test_blocks seeds; at most 100,000), the survivors of the previous race
+//     (elites) among them. A race runs its alive candidates block by block (block seeds each, fresh
+//     seeds per block, every alive candidate on the same seeds); from first_test_blocks blocks on,
+//     after every block, the Friedman test with Conover's post-test (Wilcoxon with two left) at
 //     `confidence` eliminates candidates. A race stops when min_survivors or fewer remain or
 //     its B_j is spent. Iterations after the N-th get all the budget left; the search ends when
 //     a race would have no new candidate. New candidates of iteration j > 1: a parent elite chosen

@@ -17,6 +17,7 @@ endif()
 get_filename_component(SWARMGRID_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(cppzmq REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # Same determinism flags as the product; the sanitizers make any UB a crash.
 set(FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
@@ -30,10 +31,18 @@ add_library(fuzz_under_test STATIC
   ${SWARMGRID_ROOT}/spec/presets.cpp
   ${SWARMGRID_ROOT}/spec/scenario_json.cpp
   ${SWARMGRID_ROOT}/spec/spec.cpp
-  ${SWARMGRID_ROOT}/sim/scenario.cpp)
+  ${SWARMGRID_ROOT}/sim/scenario.cpp
+  # spec.cpp checks a method search's method by building its strategy.
+  ${SWARMGRID_ROOT}/strategy/cmaes.cpp
+  ${SWARMGRID_ROOT}/strategy/factory.cpp
+  ${SWARMGRID_ROOT}/strategy/internal.cpp
+  ${SWARMGRID_ROOT}/strategy/race.cpp
+  ${SWARMGRID_ROOT}/strategy/random_search.cpp
+  ${SWARMGRID_ROOT}/strategy/stats.cpp
+  ${SWARMGRID_ROOT}/strategy/strategy.cpp)
 target_include_directories(fuzz_under_test PUBLIC ${SWARMGRID_ROOT})
 target_compile_options(fuzz_under_test PUBLIC ${FUZZ_FLAGS})
-target_link_libraries(fuzz_under_test PUBLIC nlohmann_json::nlohmann_json cppzmq)
+target_link_libraries(fuzz_under_test PUBLIC nlohmann_json::nlohmann_json cppzmq Eigen3::Eigen)
 
 foreach(target wire_decode spec_parse scenario_parse)
   add_executable(fuzz_${target} fuzz_${target}.cpp)

@@ -98,7 +98,7 @@ TEST(MethodSpec, EveryMistakeGetsOneSentence) {
   EXPECT_EQ(refusal(j), "spec key space[2].field lists controller.vl0 a second time.");
   j = method_json();
   j["method"]["lambda"] = 1;
-  EXPECT_EQ(refusal(j), "spec method key lambda must be between 2 and 100000.");
+  EXPECT_EQ(refusal(j), "spec method key lambda must be between 2 and 10000.");
   j = method_json();
   j["method"]["name"] = "annealing";
   EXPECT_EQ(refusal(j),

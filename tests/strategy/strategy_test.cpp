@@ -367,9 +367,11 @@ TEST(Errors, BadMethodsGetOneSentence) {
   EXPECT_EQ(message({{"name", "cmaes"}, {"budget", 1000}, {"lamda", 8}}),
             "method key lamda is not known to method cmaes.");
   EXPECT_EQ(message({{"name", "cmaes"}, {"budget", 1000}, {"lambda", 1}}),
-            "method key lambda must be between 2 and 100000.");
+            "method key lambda must be between 2 and 10000.");
   EXPECT_EQ(message({{"name", "random"}}),
-            "method key budget must be a positive integer (simulations).");
+            "method key budget must be a whole number of simulations from 1 to 10000000.");
+  EXPECT_EQ(message({{"name", "race"}, {"budget", 20000000}}),
+            "method key budget must be a whole number of simulations from 1 to 10000000.");
   EXPECT_EQ(message({{"name", "random"}, {"budget", 100}}, SeedRange{1, 50}),
             "the seed range holds 50 seeds, fewer than the budget of 100 simulations.");
   EXPECT_EQ(message({{"name", "cmaes"}, {"budget", 1000}, {"x0", {0, 0, 0, 0, 0, 2}}}),
