@@ -111,5 +111,29 @@ TEST(ResultCheck, EachImpossibleValueIsRefusedByName) {
             "RESULT field 'series' has 4 rows, but the search records no time series.");
 }
 
+// A method search's jobs are not in enumerate_jobs: the coordinator makes them from the
+// strategy's candidates while the search runs, and the door checks them like any other job.
+TEST(ResultCheck, JobsOfAMethodSearchPass) {
+  const Spec spec = parse_spec(nlohmann::json::parse(R"({"name": "method-check",
+    "scenario": {"groups": 2, "robots_per_group": 3, "arena": 100.0, "duration": 3.0},
+    "space": [{"field": "controller.vl2", "min": -1, "max": 1},
+              {"field": "controller.vr2", "min": -1, "max": 1}],
+    "method": {"name": "random", "budget": 4, "seeds_per_candidate": 2, "batch": 2},
+    "seeds": {"first": 1000001, "count": 100}})"));
+  ASSERT_TRUE(enumerate_jobs(spec).empty());
+  const Job job{
+      7, {Value::of(Decimal::parse("-0.123456")), Value::of(Decimal::parse("0.654321"))}, 1000042};
+  proto::Job message;
+  message.lease = proto::Lease{job.index, 1};
+  message.seed = job.seed;
+  message.scenario = job_scenario_json(spec, job.values);
+  const proto::Result r = worker::simulate_job(message);
+  EXPECT_EQ(check_result(spec, job, r), "");
+  Job other_seed = job;
+  other_seed.seed = 1000043;
+  EXPECT_EQ(check_result(spec, other_seed, r),
+            "RESULT field 'seed' is 1000042, not the job's seed 1000043.");
+}
+
 }  // namespace
 }  // namespace swarmgrid::coordinator
