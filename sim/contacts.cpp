@@ -236,6 +236,40 @@ void ContactSolver::all_pairs(std::span<double> x, std::span<double> y) {
     for (int j = i + 1; j < n_; ++j) resolve_pair(x[i], y[i], x[j], y[j], diameter);
 }
 
+// Maxima in two SSE2 lanes: max is exact, so the order of the comparisons does not matter.
+double ContactSolver::largest_squared_displacement(const double* x, const double* y) const {
+  const double* bx = built_x_.data();
+  const double* by = built_y_.data();
+  int i = 0;
+  double best = 0;
+#if defined(__SSE2__)
+  __m128d lanes = _mm_setzero_pd();
+  for (; i + 2 <= n_; i += 2) {
+    const __m128d dx = _mm_sub_pd(_mm_loadu_pd(x + i), _mm_loadu_pd(bx + i));
+    const __m128d dy = _mm_sub_pd(_mm_loadu_pd(y + i), _mm_loadu_pd(by + i));
+    lanes = _mm_max_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), lanes);
+  }
+  best = std::max(_mm_cvtsd_f64(lanes), _mm_cvtsd_f64(_mm_unpackhi_pd(lanes, lanes)));
+#endif
+  for (; i < n_; ++i) {
+    const double dx = x[i] - bx[i], dy = y[i] - by[i];
+    best = std::max(best, dx * dx + dy * dy);
+  }
+  return best;
+}
+
+double ContactSolver::largest_value(const double* v) const {
+  int i = 0;
+  double best = 0;
+#if defined(__SSE2__)
+  __m128d lanes = _mm_setzero_pd();
+  for (; i + 2 <= n_; i += 2) lanes = _mm_max_pd(_mm_loadu_pd(v + i), lanes);
+  best = std::max(_mm_cvtsd_f64(lanes), _mm_cvtsd_f64(_mm_unpackhi_pd(lanes, lanes)));
+#endif
+  for (; i < n_; ++i) best = std::max(best, v[i]);
+  return best;
+}
+
 void ContactSolver::solve(std::span<double> x, std::span<double> y, std::span<const Disc> bollards,
                           bool fast, Counters& counters) {
   if (!fast) {
@@ -245,12 +279,7 @@ void ContactSolver::solve(std::span<double> x, std::span<double> y, std::span<co
     // `largest` from where it was then, and moves during the pass only by the corrections it
     // receives; so two robots i, j close in by at most 2·largest + c_i + c_j.
     double largest2 = 0;
-    if (list_valid_) {
-      for (int i = 0; i < n_; ++i) {
-        const double dx = x[i] - built_x_[i], dy = y[i] - built_y_[i];
-        largest2 = std::max(largest2, dx * dx + dy * dy);
-      }
-    }
+    if (list_valid_) largest2 = largest_squared_displacement(x.data(), y.data());
     double largest = std::sqrt(largest2) * kBoundSlack;
     // Rebuild at two thirds of the margin, leaving a third for this pass's corrections (more
     // than they use outside jams), so that the all-pairs fallback stays rare.
@@ -265,24 +294,15 @@ void ContactSolver::solve(std::span<double> x, std::span<double> y, std::span<co
       std::copy(x.begin(), x.end(), saved_x_.begin());
       std::copy(y.begin(), y.end(), saved_y_.begin());
       const bool touched = listed_pairs(x.data(), y.data());
-      double first = 0, second = 0;  // the two largest corrections of this pass
+      // The largest correction of this pass (taken twice: at least the two largest).
+      double most = 0;
       if (touched) {
-        for (int i = 0; i < n_; ++i) {
-          const double c = correction_[i];
-          if (c > first) {
-            second = first;
-            first = c;
-          } else if (c > second) {
-            second = c;
-          }
-          correction_[i] = 0;
-        }
-        first *= kBoundSlack;
-        second *= kBoundSlack;
+        most = largest_value(correction_.data()) * kBoundSlack;
+        std::fill(correction_.begin(), correction_.end(), 0.0);
       }
       // The bounds only grow during the pass, so if they hold now they held at every pair of
       // it: no unlisted pair touched, and the pass equals the all-pairs pass.
-      if (2 * largest + first + second >= kMargin * (1.0 - 1e-9)) {
+      if (2 * largest + 2 * most >= kMargin * (1.0 - 1e-9)) {
         std::copy(saved_x_.begin(), saved_x_.end(), x.begin());
         std::copy(saved_y_.begin(), saved_y_.end(), y.begin());
         exact = false;

@@ -33,7 +33,7 @@ double resolve_fixed(double& x, double& y, const Disc& bollard, double robot_rad
 // bit for bit (selected, not added as zero), so the result equals the (i, j) pass exactly.
 class ContactSolver {
  public:
-  static constexpr double kMargin = 4.0;  // cm of slack in the candidate list
+  static constexpr double kMargin = 5.0;  // cm of slack in the candidate list
   static constexpr int kMaxPairsPerRobot = 24;
 
   void init(int robots, double arena, double radius);
@@ -48,6 +48,8 @@ class ContactSolver {
   void schedule_levels();
   // The listed pairs, level by level; returns whether any pair overlapped.
   bool listed_pairs(double* x, double* y);
+  double largest_squared_displacement(const double* x, const double* y) const;
+  double largest_value(const double* v) const;
 
   int n_ = 0;
   double arena_ = 0, radius_ = 0;

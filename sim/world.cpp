@@ -6,6 +6,10 @@
 
 #include "sim/trig.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace swarmgrid::sim {
 namespace {
 
@@ -133,15 +137,38 @@ void World::begin_period() {
 
 // Differential drive: the centre advances by v·dt along the heading at mid-step (θ + ω·dt/2),
 // then the heading turns by ω·dt — here as two rotations by ω·dt/2.
+// Two robots per SSE2 instruction: element-wise IEEE operations, so the same bits as one robot
+// at a time (the oracle engine runs this loop too; tests/sim/kinematics_test checks it against
+// an independent model).
 void World::physics_substep() {
   const int n = robots();
-  for (int i = 0; i < n; ++i) {
-    const double rc = rot_c_[i], rs = rot_s_[i];
-    const double mc = rc * hc_[i] - rs * hs_[i], ms = rs * hc_[i] + rc * hs_[i];
-    x_[i] += vdt_[i] * mc;
-    y_[i] += vdt_[i] * ms;
-    hc_[i] = rc * mc - rs * ms;
-    hs_[i] = rs * mc + rc * ms;
+  double* x = x_.data();
+  double* y = y_.data();
+  double* hc = hc_.data();
+  double* hs = hs_.data();
+  const double* rot_c = rot_c_.data();
+  const double* rot_s = rot_s_.data();
+  const double* vdt = vdt_.data();
+  int i = 0;
+#if defined(__SSE2__)
+  for (; i + 2 <= n; i += 2) {
+    const __m128d rc = _mm_loadu_pd(rot_c + i), rs = _mm_loadu_pd(rot_s + i);
+    const __m128d c = _mm_loadu_pd(hc + i), s = _mm_loadu_pd(hs + i), v = _mm_loadu_pd(vdt + i);
+    const __m128d mc = _mm_sub_pd(_mm_mul_pd(rc, c), _mm_mul_pd(rs, s));
+    const __m128d ms = _mm_add_pd(_mm_mul_pd(rs, c), _mm_mul_pd(rc, s));
+    _mm_storeu_pd(x + i, _mm_add_pd(_mm_loadu_pd(x + i), _mm_mul_pd(v, mc)));
+    _mm_storeu_pd(y + i, _mm_add_pd(_mm_loadu_pd(y + i), _mm_mul_pd(v, ms)));
+    _mm_storeu_pd(hc + i, _mm_sub_pd(_mm_mul_pd(rc, mc), _mm_mul_pd(rs, ms)));
+    _mm_storeu_pd(hs + i, _mm_add_pd(_mm_mul_pd(rs, mc), _mm_mul_pd(rc, ms)));
+  }
+#endif
+  for (; i < n; ++i) {
+    const double rc = rot_c[i], rs = rot_s[i];
+    const double mc = rc * hc[i] - rs * hs[i], ms = rs * hc[i] + rc * hs[i];
+    x[i] += vdt[i] * mc;
+    y[i] += vdt[i] * ms;
+    hc[i] = rc * mc - rs * ms;
+    hs[i] = rs * mc + rc * ms;
   }
   contacts_.solve(x_, y_, bollards_, engine_ == Engine::fast, counters_);
 }
