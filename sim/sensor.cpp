@@ -7,6 +7,10 @@
 #include "sim/epuck.h"
 #include "sim/trig.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace swarmgrid::sim {
 namespace {
 
@@ -159,6 +163,15 @@ void Slabs::init(int robots, double arena, double target_width, double target_ce
   robot.resize(robots);
   std::iota(robot.begin(), robot.end(), 0u);
   cell_of_robot.assign(robots, 0);
+  x.assign(static_cast<size_t>(robots) + 1, 0.0);
+  y.assign(static_cast<size_t>(robots) + 1, 0.0);
+}
+
+void Slabs::copy_positions(std::span<const double> px, std::span<const double> py) {
+  for (size_t m = 0; m < robot.size(); ++m) {
+    x[m] = px[robot[m]];
+    y[m] = py[robot[m]];
+  }
 }
 
 // A counting sort by (slab, cell); robots of one cell stay in index order.
@@ -181,8 +194,8 @@ void Sensor::init(int robots, double arena, double robot_radius, double footprin
   arena_ = arena;
   radius_ = robot_radius;
   beam_ = Beam(footprint);
-  columns_.init(robots, arena, 8 * robot_radius, 2 * robot_radius);
-  rows_.init(robots, arena, 8 * robot_radius, 2 * robot_radius);
+  columns_.init(robots, arena, 16 * robot_radius, 2 * robot_radius);
+  rows_.init(robots, arena, 16 * robot_radius, 2 * robot_radius);
 }
 
 int Sensor::sense_one_all(const Query& q, std::span<const Disc> bollards,
@@ -235,6 +248,24 @@ int Sensor::sense_one_slabs(const Query& q, std::span<const Disc> bollards,
     const double num = e * inv_hu + r1 * t;  // the root of each branch of |a|; take the larger
     return std::max(num * inv_minus, num * inv_plus) * (1 + 1e-9) + 1e-9;
   };
+  // A candidate that passed the prefilter. A disc farther than both pixels' current discs
+  // cannot change either (a tie might, by index, so ties go on to the exact test).
+  auto consider = [&](int j, double along, double lateral) {
+    if (right.index >= 0 && left.index >= 0) {
+      const double d = std::sqrt(along * along + lateral * lateral);
+      if (d > right.distance && d > left.distance) return;
+    }
+    ++counters.sensor_exact_tests;
+    draw_disc_fast(right, left, beam_, along, lateral, radius_, j, q.groups[j]);
+  };
+#if defined(__SSE2__)
+  const __m128d v_cx = _mm_set1_pd(q.cx), v_cy = _mm_set1_pd(q.cy);
+  const __m128d v_c = _mm_set1_pd(q.c), v_s = _mm_set1_pd(q.s);
+  const __m128d v_r = _mm_set1_pd(radius_), v_minus_r = _mm_set1_pd(-radius_);
+  const __m128d v_omsb = _mm_set1_pd(beam_.one_minus_sin_beta);
+  const __m128d v_sb = _mm_set1_pd(beam_.sin_beta);
+  const __m128d v_abs = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+#endif
   // Discs just behind the camera (along > −r) can lie in the slab before the camera's.
   const double behind = radius_ + r1 + k * radius_;
   int slab =
@@ -258,19 +289,38 @@ int Sensor::sense_one_slabs(const Query& q, std::span<const Disc> bollards,
     const int c_hi = static_cast<int>(std::clamp(w_hi * slabs.inv_cell, 0.0, last_cell));
     const uint32_t* cell_start = slabs.start.data() + static_cast<size_t>(slab) * slabs.cells;
     const uint32_t end = cell_start[c_hi + 1];
-    for (uint32_t m = cell_start[c_lo]; m < end; ++m) {
+    uint32_t m = cell_start[c_lo];
+#if defined(__SSE2__)
+    // Two candidates per instruction through the camera transform and the prefilter (the same
+    // element-wise arithmetic as to_camera and may_be_drawn); only those that pass go on.
+    for (; m < end; m += 2) {
+      const __m128d wx = _mm_sub_pd(_mm_loadu_pd(&slabs.x[m]), v_cx);
+      const __m128d wy = _mm_sub_pd(_mm_loadu_pd(&slabs.y[m]), v_cy);
+      const __m128d along = _mm_add_pd(_mm_mul_pd(wx, v_c), _mm_mul_pd(wy, v_s));
+      const __m128d lateral = _mm_sub_pd(_mm_mul_pd(wy, v_c), _mm_mul_pd(wx, v_s));
+      const __m128d ahead = _mm_cmpgt_pd(along, v_minus_r);
+      const __m128d inside =
+          _mm_cmplt_pd(_mm_mul_pd(_mm_and_pd(lateral, v_abs), v_omsb),
+                       _mm_add_pd(v_r, _mm_mul_pd(_mm_and_pd(along, v_abs), v_sb)));
+      int pass = _mm_movemask_pd(_mm_and_pd(ahead, inside)) & (m + 1 < end ? 3 : 1);
+      if (!pass) continue;
+      alignas(16) double a[2], l[2];
+      _mm_store_pd(a, along);
+      _mm_store_pd(l, lateral);
+      for (; pass; pass &= pass - 1) {
+        const int lane = pass & 1 ? 0 : 1;
+        const int j = static_cast<int>(slabs.robot[m + lane]);
+        if (j == q.robot) continue;
+        consider(j, a[lane], l[lane]);
+      }
+    }
+#endif
+    for (; m < end; ++m) {
       const int j = static_cast<int>(slabs.robot[m]);
       if (j == q.robot) continue;
       const CameraFrame f = to_camera(q.x[j], q.y[j], q.cx, q.cy, q.c, q.s);
       if (!may_be_drawn(beam_, f, radius_)) continue;
-      // A disc farther than both pixels' current discs cannot change either (a tie might, by
-      // index, so ties go on to the exact test).
-      if (right.index >= 0 && left.index >= 0) {
-        const double d = std::sqrt(f.along * f.along + f.lateral * f.lateral);
-        if (d > right.distance && d > left.distance) continue;
-      }
-      ++counters.sensor_exact_tests;
-      draw_disc_fast(right, left, beam_, f.along, f.lateral, radius_, j, q.groups[j]);
+      consider(j, f.along, f.lateral);
     }
   }
   return classify(right, left, q.group);
@@ -283,6 +333,8 @@ void Sensor::sense(std::span<const double> x, std::span<const double> y, std::sp
   if (fast) {
     columns_.bin(x, y);
     rows_.bin(y, x);
+    columns_.copy_positions(x, y);
+    rows_.copy_positions(x, y);
   }
   for (int i = 0; i < n_; ++i) {
     const double c = hc[i], s = hs[i];

@@ -53,9 +53,13 @@ struct Slabs {
   std::vector<uint32_t> robot;  // robot indices, by slab, then by cell, then by index
   std::vector<uint32_t> cell_of_robot;
   std::vector<uint32_t> fill;  // counting-sort cursors
+  // Positions in the same order as `robot`, one entry of padding so that two can be loaded
+  // at the end of a run.
+  std::vector<double> x, y;
   void init(int robots, double arena, double target_width, double target_cell);
   // `across`: the coordinate that picks the slab; `along`: the one that picks the cell.
   void bin(std::span<const double> across, std::span<const double> along);
+  void copy_positions(std::span<const double> px, std::span<const double> py);
 };
 
 class Sensor {
