@@ -69,6 +69,13 @@ double cos_kernel(double r) {
 
 // Quadrant k (mod 4) and remainder r of x = k·π/2 + r.
 int reduce(double x, double& r) {
+  // Below 0.78 (< π/4), x·2/π < 0.4966 rounds to k = ±0 and r = ((x − k·a) − k·b) − k·c is x,
+  // or +0 for x = −0: the same as x + 0, without the call to nearbyint (the per-period rotations
+  // are all this small).
+  if (std::fabs(x) < 0.78) {
+    r = x + 0.0;
+    return 0;
+  }
   const double k = std::nearbyint(x * kTwoOverPi);
   r = ((x - k * kPio2Hi) - k * kPio2Mid) - k * kPio2Lo;
   return static_cast<int>(static_cast<long long>(k) & 3);

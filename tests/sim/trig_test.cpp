@@ -212,4 +212,14 @@ TEST(Trig, Atan2ZerosSignsAndInfinitiesMatchLibm) {
   EXPECT_TRUE(std::isnan(trig::atan2(1.0, std::nan(""))));
 }
 
+// Small arguments skip the range reduction; the result must stay what the reduction gives,
+// including its +0 for −0 (x − k·π/2 with k = −0 is +0).
+TEST(Trig, SinCosOfSignedZero) {
+  double s = 1, c = 0;
+  trig::sincos(-0.0, s, c);
+  EXPECT_EQ(s, 0.0);
+  EXPECT_FALSE(std::signbit(s));
+  EXPECT_EQ(c, 1.0);
+}
+
 }  // namespace
