@@ -1,4 +1,4 @@
-// Load on one coordinator (issue 5 "Load"): N concurrent worker connections (threads, each a
+// Load on one coordinator: N concurrent worker connections (threads, each a
 // DEALER speaking the real protocol through proto/) with no-op jobs, against a coordinator with
 // the SQLite store enabled, in this process. Prints jobs/s, the p50/p99 lease latency (REQUEST
 // sent -> JOB received), the process's peak RSS (VmHWM: coordinator, writer and the client

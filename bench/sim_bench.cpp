@@ -1,4 +1,4 @@
-// Simulator speed (issue 2): one paper run, and the paper's density at 75..600 robots.
+// Simulator speed: one paper run, and the paper's density at 75..600 robots.
 //   build/bench/sim_bench --benchmark_counters_tabular=true
 // Single-threaded; run it on an otherwise idle machine.
 #include <benchmark/benchmark.h>
@@ -36,7 +36,12 @@ void BM_Density(benchmark::State& state) {
       static_cast<double>(state.iterations()) * robots * scenario.duration * 1e-9,
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_Density)->Arg(75)->Arg(150)->Arg(300)->Arg(600)->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_Density)
+    ->Arg(75)
+    ->Arg(150)
+    ->Arg(300)
+    ->Arg(600)
+    ->Unit(benchmark::kMillisecond)
     ->Iterations(2);
 
 }  // namespace

@@ -67,6 +67,49 @@ int fail(const std::string& message, int code) {
   return code;
 }
 
+// A command line CLI11 refused, as one sentence and exit code 2 (0 for --help and --version,
+// which CLI11 reports the same way).
+int refuse_command_line(CLI::App& app, const CLI::ParseError& e,
+                        const std::vector<swarmgrid::cli::Command>& commands, int argc,
+                        char** argv) {
+  if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) {
+    return app.exit(e);  // --help, --version: printed on stdout, exit 0
+  }
+  std::string command = "swarmgrid";
+  std::string names;
+  for (const auto& c : commands) {
+    if (c.app->parsed()) command += " " + c.app->get_name();
+    names += (names.empty() ? "" : ", ") + c.app->get_name();
+  }
+  if (command == "swarmgrid" && dynamic_cast<const CLI::RequiredError*>(&e) != nullptr) {
+    // No command chosen: an unknown option, no command at all, or a word that is not one.
+    const std::vector<std::string> extras = app.remaining();
+    if (!extras.empty() && !extras.front().empty() && extras.front()[0] == '-') {
+      return fail("unknown argument " + extras.front() + " (see 'swarmgrid --help').", 2);
+    }
+    const bool typo = argc > 1 && argv[1][0] != '-';
+    return fail((typo ? "unknown command \"" + std::string(argv[1]) + "\"; the commands are "
+                      : "a command is required: ") +
+                    names + " (see 'swarmgrid --help').",
+                2);
+  }
+  if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
+    // CLI11 lists extras in reverse; say them in the order the user typed them.
+    std::vector<std::string> extras = app.remaining();
+    for (const auto& c : commands) {
+      if (c.app->parsed()) extras = c.app->remaining();
+    }
+    if (!extras.empty()) {
+      std::string words;
+      for (const std::string& w : extras) words += (words.empty() ? "" : " ") + w;
+      return fail("unknown argument" + std::string(extras.size() > 1 ? "s " : " ") + words +
+                      " (see '" + command + " --help').",
+                  2);
+    }
+  }
+  return fail(parse_error_sentence(e, command), 2);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -99,42 +142,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) {
-      return app.exit(e);  // --help, --version: printed on stdout, exit 0
-    }
-    std::string command = "swarmgrid";
-    std::string names;
-    for (const auto& c : commands) {
-      if (c.app->parsed()) command += " " + c.app->get_name();
-      names += (names.empty() ? "" : ", ") + c.app->get_name();
-    }
-    if (command == "swarmgrid" && dynamic_cast<const CLI::RequiredError*>(&e) != nullptr) {
-      // No command chosen: an unknown option, no command at all, or a word that is not one.
-      const std::vector<std::string> extras = app.remaining();
-      if (!extras.empty() && !extras.front().empty() && extras.front()[0] == '-') {
-        return fail("unknown argument " + extras.front() + " (see 'swarmgrid --help').", 2);
-      }
-      const bool typo = argc > 1 && argv[1][0] != '-';
-      return fail((typo ? "unknown command \"" + std::string(argv[1]) + "\"; the commands are "
-                        : "a command is required: ") +
-                      names + " (see 'swarmgrid --help').",
-                  2);
-    }
-    if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
-      // CLI11 lists extras in reverse; say them in the order the user typed them.
-      std::vector<std::string> extras = app.remaining();
-      for (const auto& c : commands) {
-        if (c.app->parsed()) extras = c.app->remaining();
-      }
-      if (!extras.empty()) {
-        std::string words;
-        for (const std::string& w : extras) words += (words.empty() ? "" : " ") + w;
-        return fail("unknown argument" + std::string(extras.size() > 1 ? "s " : " ") + words +
-                        " (see '" + command + " --help').",
-                    2);
-      }
-    }
-    return fail(parse_error_sentence(e, command), 2);
+    return refuse_command_line(app, e, commands, argc, argv);
   }
 
   try {

@@ -86,7 +86,9 @@ std::string frame_name(int64_t i) {
   return buf;
 }
 
-int run_render(const RenderOptions& o) {
+// Which of the three outputs the flags ask for; every conflicting or missing flag is refused
+// with one sentence before anything is simulated.
+void check_render_flags(const RenderOptions& o) {
   const std::string ext = file_extension(o.out);
   const bool video = ext == ".mp4";
   const bool has_at = !o.at.empty();
@@ -123,68 +125,59 @@ int run_render(const RenderOptions& o) {
         "ffmpeg is not installed (not found on PATH), so no .mp4 can be made; install it or "
         "write PNG frames with --frames DIR --every S.");
   }
+}
 
-  const sim::Scenario scenario = build_scenario(o.scenario);
-  const uint64_t seed = parse_seed(o.scenario.seed);
-
-  if (has_at) {
-    const std::vector<int64_t> steps = parse_times(o.at);
-    if (steps.back() > scenario.steps()) {
-      std::ostringstream s;
-      s << "--at " << static_cast<double>(steps.back()) / 10.0
-        << " s is after the end of the run (--duration " << scenario.duration << " s).";
-      throw InputError(s.str());
-    }
-    std::vector<ArenaFrame> frames;
-    simulate_frames(scenario, seed, steps, [&](ArenaFrame f) { frames.push_back(std::move(f)); });
-    write_arena_panels(frames, o.out, o.size);
-    std::cout << "wrote " << o.out << " (" << frames.size() << " panel"
-              << (frames.size() == 1 ? "" : "s") << ")\n";
-    return 0;
+// --at: one image of panels at the given times.
+int render_panels(const RenderOptions& o, const sim::Scenario& scenario, uint64_t seed) {
+  const std::vector<int64_t> steps = parse_times(o.at);
+  if (steps.back() > scenario.steps()) {
+    std::ostringstream s;
+    s << "--at " << static_cast<double>(steps.back()) / 10.0
+      << " s is after the end of the run (--duration " << scenario.duration << " s).";
+    throw InputError(s.str());
   }
+  std::vector<ArenaFrame> frames;
+  simulate_frames(scenario, seed, steps, [&](ArenaFrame f) { frames.push_back(std::move(f)); });
+  write_arena_panels(frames, o.out, o.size);
+  std::cout << "wrote " << o.out << " (" << frames.size() << " panel"
+            << (frames.size() == 1 ? "" : "s") << ")\n";
+  return 0;
+}
 
-  const int64_t every = step_of(o.every, "--every");
-  if (every <= 0) throw InputError("--every must be a positive multiple of 0.1 s.");
-  std::vector<int64_t> steps;
-  for (int64_t k = 0; k <= scenario.steps(); k += every) steps.push_back(k);
-
-  fs::path dir = o.frames;
-  bool temp_dir = false;
-  if (!has_frames) {
-    std::string tmpl = (fs::temp_directory_path() / "swarmgrid-frames-XXXXXX").string();
-    if (mkdtemp(tmpl.data()) == nullptr) throw InputError("cannot create a temporary directory.");
-    dir = tmpl;
-    temp_dir = true;
-  } else {
+// The frames directory: --frames DIR, or a temporary one (removed afterwards) for a video.
+struct FramesDir {
+  fs::path dir;
+  bool temporary = false;
+  explicit FramesDir(const std::string& frames) {
+    if (frames.empty()) {
+      std::string tmpl = (fs::temp_directory_path() / "swarmgrid-frames-XXXXXX").string();
+      if (mkdtemp(tmpl.data()) == nullptr) throw InputError("cannot create a temporary directory.");
+      dir = tmpl;
+      temporary = true;
+      return;
+    }
+    dir = frames;
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec || !fs::is_directory(dir)) {
-      throw InputError("cannot create the frames directory " + o.frames + ": " + ec.message() +
-                       ".");
+      throw InputError("cannot create the frames directory " + frames + ": " + ec.message() + ".");
     }
   }
-  struct Cleanup {
-    fs::path dir;
-    bool on;
-    ~Cleanup() {
-      std::error_code ec;
-      if (on) fs::remove_all(dir, ec);
-    }
-  } cleanup{dir, temp_dir};
+  FramesDir(const FramesDir&) = delete;
+  FramesDir& operator=(const FramesDir&) = delete;
+  ~FramesDir() {
+    std::error_code ec;
+    if (temporary) fs::remove_all(dir, ec);
+  }
+};
 
-  int64_t index = 0;
-  simulate_frames(scenario, seed, steps, [&](const ArenaFrame& f) {
-    write_arena_panels({f}, (dir / frame_name(index++)).string(), o.size);
-  });
-  if (has_frames) std::cout << "wrote " << index << " frames to " << o.frames << '\n';
-  if (!video) return 0;
-
-  // 10 frames per second of video; even dimensions for yuv420p players.
+// 10 frames per second of video; even dimensions for yuv420p players.
+void encode_video(const fs::path& dir, const std::string& out) {
   const std::string pattern = (dir / "frame_%05d.png").string();
   std::vector<std::string> args = {
       "ffmpeg",   "-y",      "-loglevel", "error", "-framerate",
       "10",       "-i",      pattern,     "-vf",   "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-      "-pix_fmt", "yuv420p", o.out};
+      "-pix_fmt", "yuv420p", out};
   const pid_t pid = fork();
   if (pid < 0) throw InputError("cannot start ffmpeg.");
   if (pid == 0) {
@@ -198,10 +191,33 @@ int run_render(const RenderOptions& o) {
   while (waitpid(pid, &status, 0) < 0) {
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw InputError("ffmpeg could not write " + o.out + " (its message is above).");
+    throw InputError("ffmpeg could not write " + out + " (its message is above).");
   }
+}
+
+// --every: numbered PNG frames, and a video of them for --out FILE.mp4.
+int render_frames(const RenderOptions& o, const sim::Scenario& scenario, uint64_t seed) {
+  const int64_t every = step_of(o.every, "--every");
+  if (every <= 0) throw InputError("--every must be a positive multiple of 0.1 s.");
+  std::vector<int64_t> steps;
+  for (int64_t k = 0; k <= scenario.steps(); k += every) steps.push_back(k);
+  const FramesDir frames(o.frames);
+  int64_t index = 0;
+  simulate_frames(scenario, seed, steps, [&](const ArenaFrame& f) {
+    write_arena_panels({f}, (frames.dir / frame_name(index++)).string(), o.size);
+  });
+  if (!o.frames.empty()) std::cout << "wrote " << index << " frames to " << o.frames << '\n';
+  if (file_extension(o.out) != ".mp4") return 0;
+  encode_video(frames.dir, o.out);
   std::cout << "wrote " << o.out << " (" << index << " frames)\n";
   return 0;
+}
+
+int run_render(const RenderOptions& o) {
+  check_render_flags(o);
+  const sim::Scenario scenario = build_scenario(o.scenario);
+  const uint64_t seed = parse_seed(o.scenario.seed);
+  return o.at.empty() ? render_frames(o, scenario, seed) : render_panels(o, scenario, seed);
 }
 
 }  // namespace

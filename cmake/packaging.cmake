@@ -1,4 +1,4 @@
-# Install rules and the CPack .deb (issue 6). Included last from the top CMakeLists.txt so
+# Install rules and the CPack .deb (docs/operations.md). Included last from the top CMakeLists.txt so
 # every target exists. `cmake --install build --prefix P` puts the executable in P/bin and the
 # documentation and deployment files in P/share/doc/swarmgrid; `cpack -G DEB` (run in the build
 # tree) builds the Debian package.

@@ -17,6 +17,7 @@
 #include "coordinator/progress.h"
 #include "coordinator/writer.h"
 #include "proto/endpoint.h"
+#include "proto/sim_result.h"
 #include "proto/wire.h"
 #include "sim/version.h"
 
@@ -289,19 +290,7 @@ void Scheduler::on_result(Worker& worker, const proto::Result& r) {
   const int64_t job = r.lease.job;
   ResultRecord record;
   record.job_id = job;
-  record.run.cost = r.cost;
-  record.run.final.d = r.d;
-  record.run.final.u = r.u;
-  record.run.final.pc = r.pc;
-  record.run.final.d_groups = r.d_groups;
-  record.run.final.u_groups = r.u_groups;
-  record.run.final.pc_groups = r.pc_groups;
-  record.run.steps = r.steps;
-  record.run.seed = r.seed;
-  record.run.sim_version = r.sim_version;
-  for (const proto::SeriesRow& row : r.series) {
-    record.run.series.push_back(sim::SeriesRow{row.t, row.d, row.u, row.pc, row.pc_groups});
-  }
+  record.run = proto::from_wire(r);
   record.wall_seconds = r.wall_seconds;
   record.worker = worker.name;
   record.worker_host = worker.host;

@@ -1,7 +1,7 @@
 #pragma once
 
-// The coordinator (DESIGN §4, issue 3 "Coordinator"): a ROUTER socket, one poll loop, the job
-// queue and its leases. Workers register with READY; the coordinator leases jobs against the
+// The coordinator (docs/design.md, "Coordinator and workers"): a ROUTER socket, one poll loop, the
+// job queue and its leases. Workers register with READY; the coordinator leases jobs against the
 // credit each worker asks for, keeps leases alive by heartbeats (both ways, every interval),
 // requeues the leases of a worker silent for kLiveness intervals, counts attempts, validates
 // results and hands them to the store writer thread. The database is the state: a coordinator

@@ -2,7 +2,7 @@
 
 // JSON encoding of the wire messages. decode() is the production decoder: it checks every
 // frame and field (types, ranges, sizes, nesting) and throws nothing but DecodeError, whatever
-// bytes it is given (tests/proto fuzzes it).
+// bytes it is given (tests/fuzz/fuzz_wire_decode.cpp fuzzes it).
 
 #include <stdexcept>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 
-// ZeroMQ CURVE keys for the service (issue 5 "Authentication"): key files written by
+// ZeroMQ CURVE keys for the service (docs/operations.md, authentication): key files written by
 // `swarmgrid keygen` and allow-lists (proto/endpoint.h says which endpoints need them).
 //
 // Files: NAME.key holds the public key, NAME.key_secret the secret key (mode 0600), each as one

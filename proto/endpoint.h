@@ -1,6 +1,6 @@
 #pragma once
 
-// ZeroMQ endpoints as the service accepts them (DESIGN §4): which are well formed, and which
+// ZeroMQ endpoints as the service accepts them (docs/service.md): which are well formed, and which
 // only this machine can reach (those may be served without CURVE).
 
 #include <string>

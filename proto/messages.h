@@ -1,8 +1,8 @@
 #pragma once
 
-// The wire messages between coordinator and worker (DESIGN §4). Every message is two ZeroMQ
-// frames, [type][JSON body], and every body carries "protocol": the version below. A ROUTER
-// adds the peer's identity frame in front; proto/wire.h handles that envelope.
+// The wire messages between coordinator and worker (documented in docs/service.md). Every message
+// is two ZeroMQ frames, [type][JSON body], and every body carries "protocol": the version below. A
+// ROUTER adds the peer's identity frame in front; proto/wire.h handles that envelope.
 //
 // Worker -> coordinator: READY, REQUEST, RESULT, ERROR, HEARTBEAT, BYE.
 // Coordinator -> worker: WELCOME, REFUSE, JOB, HEARTBEAT, RECONNECT, DONE.

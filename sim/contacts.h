@@ -8,10 +8,10 @@
 
 namespace swarmgrid::sim {
 
-// Positional contact resolution (DESIGN §2): two overlapping robots are pushed apart along the
-// line between their centres by exactly the overlap, half each (equal masses); against a fixed
-// bollard the robot takes all of it. Each returns the distance it moved a robot (0 if no
-// contact), which the broad phase adds to that robot's movement bound.
+// Positional contact resolution (docs/design.md, "Contacts"): two overlapping robots are pushed
+// apart along the line between their centres by exactly the overlap, half each (equal masses);
+// against a fixed bollard the robot takes all of it. Each returns the distance it moved a robot (0
+// if no contact), which the broad phase adds to that robot's movement bound.
 double resolve_pair(double& xi, double& yi, double& xj, double& yj, double diameter);
 double resolve_fixed(double& x, double& y, const Disc& bollard, double robot_radius);
 

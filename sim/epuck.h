@@ -1,6 +1,7 @@
 #pragma once
 
-// Physical constants of the e-puck as modelled by Enki, which the paper used (DESIGN §2).
+// Physical constants of the e-puck as modelled by Enki, which the paper used
+// (docs/design.md, "The simulation model").
 // Units: centimetres, seconds, radians.
 namespace swarmgrid::sim::epuck {
 
@@ -10,7 +11,7 @@ inline constexpr double kWheelSeparation = 5.1;  // distance between the wheels
 inline constexpr double kMaxWheelSpeed = 12.8;   // cm/s, the value normalised commands scale to
 inline constexpr double kControlPeriod = 0.1;    // s
 inline constexpr double kControlStepsPerSecond = 10.0;  // 1 / kControlPeriod, exactly
-inline constexpr int kPhysicsSubsteps = 10;      // physics at 100 Hz
+inline constexpr int kPhysicsSubsteps = 10;             // physics at 100 Hz
 inline constexpr double kPhysicsDt = kControlPeriod / kPhysicsSubsteps;
 
 // Camera: 60 pixels over a 60 degree field of view; the sensor reads the two central ones.

@@ -8,7 +8,7 @@ namespace swarmgrid::sim {
 
 class World;
 
-// The paper's metrics (DESIGN §2, Metrics). Robots of group k are the contiguous indices
+// The paper's metrics (docs/design.md, "Metrics"). Robots of group k are the contiguous indices
 // [k·n, (k+1)·n). r0 is the robot radius.
 //
 // d(t) = Σ_groups (largest distance between two robots of the group).

@@ -8,9 +8,9 @@
 
 namespace swarmgrid::sim {
 
-// The e-puck line-of-sight sensor (DESIGN §2): the camera sits on the front edge of the body;
-// the two central pixels (29, right of the heading, and 30, left) each keep the nearest disc
-// drawn on them. I = 1 if either holds a disc of the robot's group, else 2 if both hold discs,
+// The e-puck line-of-sight sensor (docs/design.md, "Sensor"): the camera sits on the front edge of
+// the body; the two central pixels (29, right of the heading, and 30, left) each keep the nearest
+// disc drawn on them. I = 1 if either holds a disc of the robot's group, else 2 if both hold discs,
 // else 0 (walls only).
 struct PixelHit {
   double distance = 0;  // centre distance from the camera

@@ -1,6 +1,9 @@
-// The presets built into the binary. Each is written as the JSON a user would put in a spec
-// file (docs/spec.md), so `swarmgrid spec show NAME` is also a template to copy.
+// Where specs come from: the presets built into the binary, and spec files. Each preset is
+// written as the JSON a user would put in a spec file (docs/spec.md), so `swarmgrid spec show
+// NAME` is also a template to copy.
 
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -133,6 +136,37 @@ Spec load_preset(std::string_view name) {
                                 "\"; `swarmgrid presets` lists them.");
   }
   return parse_spec(nlohmann::json::parse(p->json), "preset " + std::string(name));
+}
+
+using nlohmann::json;
+
+Spec load_spec_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot read spec file " + path + ".");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  json j;
+  try {
+    j = json::parse(buffer.str());
+  } catch (const json::parse_error& e) {
+    // what() is "[json.exception.parse_error.101] parse error at line 1, column 2: ...".
+    std::string detail = e.what();
+    if (auto pos = detail.find("] "); pos != std::string::npos) detail.erase(0, pos + 2);
+    throw std::invalid_argument("spec file " + path + " is not valid JSON (" + detail + ").");
+  }
+  return parse_spec(j, "spec file " + path);
+}
+
+Spec load_spec(const std::string& name_or_path) {
+  if (is_preset(name_or_path)) return load_preset(name_or_path);
+  std::ifstream probe(name_or_path);
+  if (!probe) {
+    std::string names;
+    for (const PresetInfo& p : presets()) names += (names.empty() ? "" : ", ") + p.name;
+    throw std::invalid_argument("\"" + name_or_path + "\" is neither a preset (" + names +
+                                ") nor a readable spec file.");
+  }
+  return load_spec_file(name_or_path);
 }
 
 }  // namespace swarmgrid

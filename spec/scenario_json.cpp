@@ -201,4 +201,16 @@ sim::Scenario scenario_from_json(const nlohmann::json& json, const sim::Scenario
   return s;
 }
 
+void set_scenario_field(nlohmann::json& scenario, const std::string& dotted_path,
+                        nlohmann::json value) {
+  nlohmann::json* node = &scenario;
+  size_t start = 0;
+  for (size_t dot = dotted_path.find('.'); dot != std::string::npos;
+       dot = dotted_path.find('.', start)) {
+    node = &(*node)[dotted_path.substr(start, dot - start)];
+    start = dot + 1;
+  }
+  (*node)[dotted_path.substr(start)] = std::move(value);
+}
+
 }  // namespace swarmgrid

@@ -22,6 +22,11 @@ nlohmann::ordered_json scenario_to_ordered_json(const sim::Scenario& scenario);
 // wrong types and values out of range.
 sim::Scenario scenario_from_json(const nlohmann::json& json, const sim::Scenario& base = {});
 
+// Puts `value` at the dotted path of a scenario JSON object ("controller.vl2" sets
+// scenario["controller"]["vl2"]), creating the objects on the way.
+void set_scenario_field(nlohmann::json& scenario, const std::string& dotted_path,
+                        nlohmann::json value);
+
 // The top-level keys in documented order, and the controller's keys.
 const std::vector<std::string>& scenario_keys();
 const std::vector<std::string>& controller_keys();

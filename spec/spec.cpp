@@ -66,17 +66,6 @@ std::string known_fields(const std::map<std::string, FieldKind>& fields) {
   return out;
 }
 
-// Puts `value` at a dotted path of `target`.
-void set_path(json& target, const std::string& path, json value) {
-  json* node = &target;
-  size_t start = 0;
-  for (size_t dot = path.find('.'); dot != std::string::npos; dot = path.find('.', start)) {
-    node = &(*node)[path.substr(start, dot - start)];
-    start = dot + 1;
-  }
-  (*node)[path.substr(start)] = std::move(value);
-}
-
 Value parse_value(const json& v, FieldKind kind, const std::string& where) {
   if (kind == FieldKind::boolean) {
     if (!v.is_boolean())
@@ -127,7 +116,72 @@ void check_keys(const json& object, const std::string& where,
   }
 }
 
-// `in_zip`: values may repeat within one zipped field (only the tuples must be distinct).
+// "values": [...], each a value of the field's kind.
+std::vector<Value> listed_values(const json& a, const std::string& where, FieldKind kind) {
+  const json& values = member(a, "values");
+  if (!values.is_array() || values.empty()) {
+    fail("spec key " + where + ".values must be a non-empty list, not " + describe(values) + ".");
+  }
+  if (static_cast<int64_t>(values.size()) > kMaxAxisValues) {
+    fail("spec key " + where + ".values has more than 1000000 values.");
+  }
+  std::vector<Value> out;
+  for (size_t i = 0; i < values.size(); ++i) {
+    out.push_back(parse_value(values[i], kind, where + ".values[" + std::to_string(i) + "]"));
+  }
+  return out;
+}
+
+// "from", "to", "step": exact decimal steps from `from` up to `to` inclusive.
+std::vector<Value> range_values(const json& a, const std::string& where, const AxisField& axis) {
+  if (axis.kind == FieldKind::boolean) {
+    fail("spec key " + where + " sweeps boolean field " + axis.field +
+         " with from/to/step; give values [false, true].");
+  }
+  for (const char* k : {"from", "to", "step"}) {
+    if (!a.contains(k)) fail("spec key " + where + "." + k + " is missing.");
+  }
+  const Value from = parse_value(a["from"], axis.kind, where + ".from");
+  const Value to = parse_value(a["to"], axis.kind, where + ".to");
+  const Value step = parse_value(a["step"], axis.kind, where + ".step");
+  if (step.number.is_zero()) fail("spec key " + where + ".step must not be zero.");
+  if (step.number.is_negative() ? from.number < to.number : from.number > to.number) {
+    fail("spec key " + where + ".step must go from " + from.str() + " towards " + to.str() + " (" +
+         (step.number.is_negative() ? "from < to needs a positive step"
+                                    : "from > to needs a negative step") +
+         ").");
+  }
+  std::vector<Value> out;
+  for (int64_t k = 0;; ++k) {
+    const Decimal v = from.number + step.number.times(k);
+    if (step.number.is_negative() ? v < to.number : v > to.number) break;
+    if (k >= kMaxAxisValues) fail("spec key " + where + " gives more than 1000000 values.");
+    out.push_back(Value::of(v));
+  }
+  return out;
+}
+
+// Every value must make a valid scenario on its own (range checks name the field), and appear
+// once unless `in_zip` (there only the tuples must be distinct). A set, not a pairwise scan: an
+// axis may have a million values.
+void check_values(const AxisField& axis, const std::string& where, const sim::Scenario& base,
+                  bool in_zip) {
+  std::set<Value> seen;
+  for (size_t i = 0; i < axis.values.size(); ++i) {
+    if (!in_zip && !seen.insert(axis.values[i]).second) {
+      fail("spec key " + where + " lists value " + axis.values[i].str() + " twice.");
+    }
+    json overrides = json::object();
+    set_scenario_field(overrides, axis.field, value_json(axis.values[i], axis.kind));
+    try {
+      (void)scenario_from_json(overrides, base);
+    } catch (const std::invalid_argument& e) {
+      fail("spec key " + where + " value " + axis.values[i].str() + " is invalid: " + e.what());
+    }
+  }
+}
+
+// One swept field: {"field", "values" | "from"/"to"/"step", "column"?}.
 AxisField parse_axis_field(const json& a, const std::string& where, const sim::Scenario& base,
                            const std::map<std::string, FieldKind>& fields, bool in_zip) {
   if (!a.is_object()) fail("spec key " + where + " must be an object, not " + describe(a) + ".");
@@ -150,59 +204,8 @@ AxisField parse_axis_field(const json& a, const std::string& where, const sim::S
   if (has_values == has_range) {
     fail("spec key " + where + " must give either values or from, to and step.");
   }
-  if (has_values) {
-    const json& values = member(a, "values");
-    if (!values.is_array() || values.empty()) {
-      fail("spec key " + where + ".values must be a non-empty list, not " + describe(values) + ".");
-    }
-    if (static_cast<int64_t>(values.size()) > kMaxAxisValues) {
-      fail("spec key " + where + ".values has more than 1000000 values.");
-    }
-    for (size_t i = 0; i < values.size(); ++i) {
-      axis.values.push_back(
-          parse_value(values[i], axis.kind, where + ".values[" + std::to_string(i) + "]"));
-    }
-  } else {
-    if (axis.kind == FieldKind::boolean) {
-      fail("spec key " + where + " sweeps boolean field " + axis.field +
-           " with from/to/step; give values [false, true].");
-    }
-    for (const char* k : {"from", "to", "step"}) {
-      if (!a.contains(k)) fail("spec key " + where + "." + k + " is missing.");
-    }
-    const Value from = parse_value(a["from"], axis.kind, where + ".from");
-    const Value to = parse_value(a["to"], axis.kind, where + ".to");
-    const Value step = parse_value(a["step"], axis.kind, where + ".step");
-    if (step.number.is_zero()) fail("spec key " + where + ".step must not be zero.");
-    if (step.number.is_negative() ? from.number < to.number : from.number > to.number) {
-      fail("spec key " + where + ".step must go from " + from.str() + " towards " + to.str() +
-           " (" +
-           (step.number.is_negative() ? "from < to needs a positive step"
-                                      : "from > to needs a negative step") +
-           ").");
-    }
-    for (int64_t k = 0;; ++k) {
-      const Decimal v = from.number + step.number.times(k);
-      if (step.number.is_negative() ? v < to.number : v > to.number) break;
-      if (k >= kMaxAxisValues) fail("spec key " + where + " gives more than 1000000 values.");
-      axis.values.push_back(Value::of(v));
-    }
-  }
-  // Every value must make a valid scenario on its own (range checks name the field).
-  // (A set, not a pairwise scan: an axis may have a million values.)
-  std::set<Value> seen;
-  for (size_t i = 0; i < axis.values.size(); ++i) {
-    if (!in_zip && !seen.insert(axis.values[i]).second) {
-      fail("spec key " + where + " lists value " + axis.values[i].str() + " twice.");
-    }
-    json overrides = json::object();
-    set_path(overrides, axis.field, value_json(axis.values[i], axis.kind));
-    try {
-      (void)scenario_from_json(overrides, base);
-    } catch (const std::invalid_argument& e) {
-      fail("spec key " + where + " value " + axis.values[i].str() + " is invalid: " + e.what());
-    }
-  }
+  axis.values = has_values ? listed_values(a, where, axis.kind) : range_values(a, where, axis);
+  check_values(axis, where, base, in_zip);
   if (a.contains("column")) {
     const json& c = member(a, "column");
     if (!c.is_string()) fail("spec key " + where + ".column must be a string.");
@@ -256,25 +259,164 @@ std::string prefix(std::string_view origin, const std::string& message) {
   return std::string(origin) + ": " + message;
 }
 
-std::string field_list(const Axis& axis) {
-  std::string out;
-  for (const AxisField& f : axis.fields) out += (out.empty() ? "" : "+") + f.field;
+std::string parse_name(const json& j) {
+  if (!j.contains("name")) fail("spec key name is missing.");
+  if (!j["name"].is_string())
+    fail("spec key name must be a string, not " + describe(j["name"]) + ".");
+  std::string name = j["name"].get<std::string>();
+  if (name.empty() || name.size() > 100 || !std::all_of(name.begin(), name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+      })) {
+    fail("spec key name must be 1 to 100 letters, digits, '-', '_' or '.', not " +
+         describe(j["name"]) + ".");
+  }
+  return name;
+}
+
+std::string parse_description(const json& j) {
+  if (!j.contains("description")) return {};
+  if (!j["description"].is_string()) fail("spec key description must be a string.");
+  return j["description"].get<std::string>();
+}
+
+sim::Scenario parse_base_scenario(const json& s) {
+  if (!s.is_object()) fail("spec key scenario must be an object, not " + describe(s) + ".");
+  try {
+    return scenario_from_json(s);
+  } catch (const std::invalid_argument& e) {
+    fail(std::string("spec key scenario is invalid: ") + e.what());
+  }
+}
+
+// {"zip": [axis, axis, ...]}: fields whose values advance together.
+Axis parse_zip_axis(const json& a, const std::string& where, const sim::Scenario& base,
+                    const std::map<std::string, FieldKind>& fields) {
+  check_keys(a, where, {"zip"});
+  const json& zip = a["zip"];
+  if (!zip.is_array() || zip.size() < 2) {
+    fail("spec key " + where + ".zip must be a list of at least two axes.");
+  }
+  Axis axis;
+  for (size_t k = 0; k < zip.size(); ++k) {
+    const std::string w = where + ".zip[" + std::to_string(k) + "]";
+    if (zip[k].is_object() && zip[k].contains("zip")) {
+      fail("spec key " + w + " is a zip inside a zip; list all zipped fields in one zip.");
+    }
+    axis.fields.push_back(parse_axis_field(zip[k], w, base, fields, true));
+    if (axis.fields.back().values.size() != axis.fields.front().values.size()) {
+      fail("spec key " + w + " has " + std::to_string(axis.fields.back().values.size()) +
+           " values but " + where + ".zip[0] has " +
+           std::to_string(axis.fields.front().values.size()) +
+           "; zipped axes advance together and need the same number of values.");
+    }
+  }
+  std::set<std::vector<Value>> seen;
+  for (size_t i = 0; i < axis.size(); ++i) {
+    const std::vector<Value> t = axis.values_at(i);
+    if (!seen.insert(t).second)
+      fail("spec key " + where + ".zip lists " + tuple_text(t) + " twice.");
+  }
+  return axis;
+}
+
+// The axes in spec order, each field swept once, with their column names.
+std::vector<Axis> parse_axes(const json& axes, const sim::Scenario& base) {
+  if (!axes.is_array()) fail("spec key axes must be a list, not " + describe(axes) + ".");
+  const auto fields = scenario_fields(base);
+  std::vector<Axis> out;
+  std::set<std::string> swept;
+  for (size_t i = 0; i < axes.size(); ++i) {
+    const std::string where = "axes[" + std::to_string(i) + "]";
+    const json& a = axes[i];
+    Axis axis;
+    if (a.is_object() && a.contains("zip")) {
+      axis = parse_zip_axis(a, where, base, fields);
+    } else {
+      axis.fields.push_back(parse_axis_field(a, where, base, fields, false));
+    }
+    for (size_t k = 0; k < axis.fields.size(); ++k) {
+      if (!swept.insert(axis.fields[k].field).second) {
+        fail("spec key " + where + (axis.zipped() ? ".zip[" + std::to_string(k) + "]" : "") +
+             ".field sweeps " + axis.fields[k].field + " a second time.");
+      }
+    }
+    out.push_back(std::move(axis));
+  }
+  assign_columns(out);
   return out;
 }
 
-std::vector<std::vector<Value>> tuples(const Axis& axis) {
-  std::vector<std::vector<Value>> out(axis.size());
-  for (size_t i = 0; i < axis.size(); ++i) {
-    for (const AxisField& f : axis.fields) out[i].push_back(f.values[i]);
+// "seeds": N means 1..N; a list gives distinct seeds below 2^63 (the store keeps int64).
+std::vector<uint64_t> parse_seeds(const json& j) {
+  if (!j.contains("seeds"))
+    fail("spec key seeds is missing (a count N for seeds 1..N, or a list).");
+  const json& seeds = j["seeds"];
+  std::vector<uint64_t> out;
+  if (seeds.is_number_integer()) {
+    const int64_t n = seeds.get<int64_t>();
+    if (n < 1 || n > kMaxSeeds) {
+      fail("spec key seeds must be a count from 1 to 1000000, not " + seeds.dump() + ".");
+    }
+    for (int64_t s = 1; s <= n; ++s) out.push_back(static_cast<uint64_t>(s));
+    return out;
+  }
+  if (!seeds.is_array()) {
+    fail("spec key seeds must be a count or a list of seeds, not " + describe(seeds) + ".");
+  }
+  if (seeds.empty()) fail("spec key seeds must not be an empty list.");
+  if (static_cast<int64_t>(seeds.size()) > kMaxSeeds)
+    fail("spec key seeds lists more than 1000000 seeds.");
+  std::set<uint64_t> seen;
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    if (!seeds[i].is_number_integer() ||
+        (!seeds[i].is_number_unsigned() && seeds[i].get<int64_t>() < 0)) {
+      fail("spec key seeds[" + std::to_string(i) + "] must be a whole number ≥ 0, not " +
+           describe(seeds[i]) + ".");
+    }
+    const auto s = seeds[i].get<uint64_t>();
+    if (s > static_cast<uint64_t>(std::numeric_limits<int64_t>::max())) {
+      fail("spec key seeds[" + std::to_string(i) + "] must be below 2^63.");
+    }
+    if (!seen.insert(s).second) fail("spec key seeds lists seed " + std::to_string(s) + " twice.");
+    out.push_back(s);
   }
   return out;
 }
 
-std::string tuple_str(const std::vector<Value>& t) {
-  if (t.size() == 1) return t[0].str();
-  std::string out = "(";
-  for (size_t i = 0; i < t.size(); ++i) out += (i ? ", " : "") + t[i].str();
-  return out + ")";
+double parse_series_every(const json& se) {
+  if (!se.is_number())
+    fail("spec key series_every must be a number of simulated seconds, not " + describe(se) + ".");
+  const Decimal d = se.is_number_integer() ? Decimal::from_int(se.get<int64_t>())
+                                           : Decimal::from_double(se.get<double>());
+  // A whole number of 0.1 s control periods, so rows fall on control steps.
+  if (d.is_negative() || !d.times(10).is_integer()) {
+    fail("spec key series_every must be 0 or a positive multiple of 0.1 s, not " + d.str() + ".");
+  }
+  return d.to_double();
+}
+
+// At most kMaxJobs jobs, counted without overflow.
+void check_job_count(const Spec& spec) {
+  int64_t total = static_cast<int64_t>(spec.seeds.size());
+  for (const Axis& a : spec.axes) {
+    if (total > kMaxJobs / static_cast<int64_t>(a.size())) {
+      fail("spec key axes makes more than 100000000 jobs.");
+    }
+    total *= static_cast<int64_t>(a.size());
+  }
+  if (total > kMaxJobs) fail("spec key axes makes more than 100000000 jobs.");
+}
+
+// `swarmgrid spec show` writes "cells" and "jobs"; read back, they must still be right.
+void check_totals(const json& j, const Spec& spec) {
+  if (j.contains("cells") && j["cells"] != json(spec.cells())) {
+    fail("spec key cells says " + describe(j["cells"]) + " but the axes make " +
+         std::to_string(spec.cells()) + " cells.");
+  }
+  if (j.contains("jobs") && j["jobs"] != json(spec.jobs())) {
+    fail("spec key jobs says " + describe(j["jobs"]) + " but the spec makes " +
+         std::to_string(spec.jobs()) + " jobs.");
+  }
 }
 
 }  // namespace
@@ -308,6 +450,27 @@ bool operator<(const Value& a, const Value& b) {
   return a.number < b.number;
 }
 
+// ---- Axis -------------------------------------------------------------------------------
+
+std::vector<Value> Axis::values_at(size_t i) const {
+  std::vector<Value> out;
+  for (const AxisField& f : fields) out.push_back(f.values[i]);
+  return out;
+}
+
+std::string Axis::field_names() const {
+  std::string out;
+  for (const AxisField& f : fields) out += (out.empty() ? "" : "+") + f.field;
+  return out;
+}
+
+std::string tuple_text(const std::vector<Value>& t) {
+  if (t.size() == 1) return t[0].str();
+  std::string out = "(";
+  for (size_t i = 0; i < t.size(); ++i) out += (i ? ", " : "") + t[i].str();
+  return out + ")";
+}
+
 // ---- Spec -------------------------------------------------------------------------------
 
 int64_t Spec::cells() const {
@@ -338,141 +501,14 @@ Spec parse_spec(const nlohmann::json& j, std::string_view origin) {
         j, "",
         {"name", "description", "scenario", "axes", "seeds", "series_every", "cells", "jobs"});
     Spec spec;
-    if (!j.contains("name")) fail("spec key name is missing.");
-    if (!j["name"].is_string())
-      fail("spec key name must be a string, not " + describe(j["name"]) + ".");
-    spec.name = j["name"].get<std::string>();
-    if (spec.name.empty() || spec.name.size() > 100 ||
-        !std::all_of(spec.name.begin(), spec.name.end(), [](char c) {
-          return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
-        })) {
-      fail("spec key name must be 1 to 100 letters, digits, '-', '_' or '.', not " +
-           describe(j["name"]) + ".");
-    }
-    if (j.contains("description")) {
-      if (!j["description"].is_string()) fail("spec key description must be a string.");
-      spec.description = j["description"].get<std::string>();
-    }
-    if (j.contains("scenario")) {
-      const json& s = j["scenario"];
-      if (!s.is_object()) fail("spec key scenario must be an object, not " + describe(s) + ".");
-      try {
-        spec.base = scenario_from_json(s);
-      } catch (const std::invalid_argument& e) {
-        fail(std::string("spec key scenario is invalid: ") + e.what());
-      }
-    }
-    const auto fields = scenario_fields(spec.base);
-    if (j.contains("axes")) {
-      const json& axes = j["axes"];
-      if (!axes.is_array()) fail("spec key axes must be a list, not " + describe(axes) + ".");
-      std::set<std::string> swept;
-      for (size_t i = 0; i < axes.size(); ++i) {
-        const std::string where = "axes[" + std::to_string(i) + "]";
-        const json& a = axes[i];
-        Axis axis;
-        if (a.is_object() && a.contains("zip")) {
-          check_keys(a, where, {"zip"});
-          const json& zip = a["zip"];
-          if (!zip.is_array() || zip.size() < 2) {
-            fail("spec key " + where + ".zip must be a list of at least two axes.");
-          }
-          for (size_t k = 0; k < zip.size(); ++k) {
-            const std::string w = where + ".zip[" + std::to_string(k) + "]";
-            if (zip[k].is_object() && zip[k].contains("zip")) {
-              fail("spec key " + w + " is a zip inside a zip; list all zipped fields in one zip.");
-            }
-            axis.fields.push_back(parse_axis_field(zip[k], w, spec.base, fields, true));
-            if (axis.fields.back().values.size() != axis.fields.front().values.size()) {
-              fail("spec key " + w + " has " + std::to_string(axis.fields.back().values.size()) +
-                   " values but " + where + ".zip[0] has " +
-                   std::to_string(axis.fields.front().values.size()) +
-                   "; zipped axes advance together and need the same number of values.");
-            }
-          }
-          std::set<std::vector<Value>> seen;
-          for (const auto& t : tuples(axis)) {
-            if (!seen.insert(t).second) {
-              fail("spec key " + where + ".zip lists " + tuple_str(t) + " twice.");
-            }
-          }
-        } else {
-          axis.fields.push_back(parse_axis_field(a, where, spec.base, fields, false));
-        }
-        for (size_t k = 0; k < axis.fields.size(); ++k) {
-          if (!swept.insert(axis.fields[k].field).second) {
-            fail("spec key " + where + (axis.zipped() ? ".zip[" + std::to_string(k) + "]" : "") +
-                 ".field sweeps " + axis.fields[k].field + " a second time.");
-          }
-        }
-        spec.axes.push_back(std::move(axis));
-      }
-      assign_columns(spec.axes);
-    }
-    if (!j.contains("seeds"))
-      fail("spec key seeds is missing (a count N for seeds 1..N, or a list).");
-    const json& seeds = j["seeds"];
-    if (seeds.is_number_integer()) {
-      const int64_t n = seeds.get<int64_t>();
-      if (n < 1 || n > kMaxSeeds) {
-        fail("spec key seeds must be a count from 1 to 1000000, not " + seeds.dump() + ".");
-      }
-      for (int64_t s = 1; s <= n; ++s) spec.seeds.push_back(static_cast<uint64_t>(s));
-    } else if (seeds.is_array()) {
-      if (seeds.empty()) fail("spec key seeds must not be an empty list.");
-      if (static_cast<int64_t>(seeds.size()) > kMaxSeeds)
-        fail("spec key seeds lists more than 1000000 seeds.");
-      std::set<uint64_t> seen;
-      for (size_t i = 0; i < seeds.size(); ++i) {
-        if (!seeds[i].is_number_integer() ||
-            (!seeds[i].is_number_unsigned() && seeds[i].get<int64_t>() < 0)) {
-          fail("spec key seeds[" + std::to_string(i) + "] must be a whole number ≥ 0, not " +
-               describe(seeds[i]) + ".");
-        }
-        const auto s = seeds[i].get<uint64_t>();
-        if (s > static_cast<uint64_t>(std::numeric_limits<int64_t>::max())) {
-          fail("spec key seeds[" + std::to_string(i) + "] must be below 2^63.");
-        }
-        if (!seen.insert(s).second)
-          fail("spec key seeds lists seed " + std::to_string(s) + " twice.");
-        spec.seeds.push_back(s);
-      }
-    } else {
-      fail("spec key seeds must be a count or a list of seeds, not " + describe(seeds) + ".");
-    }
-    if (j.contains("series_every")) {
-      const json& se = j["series_every"];
-      if (!se.is_number())
-        fail("spec key series_every must be a number of simulated seconds, not " + describe(se) +
-             ".");
-      const Decimal d = se.is_number_integer() ? Decimal::from_int(se.get<int64_t>())
-                                               : Decimal::from_double(se.get<double>());
-      // A whole number of 0.1 s control periods, so rows fall on control steps.
-      if (d.is_negative() || !d.times(10).is_integer()) {
-        fail("spec key series_every must be 0 or a positive multiple of 0.1 s, not " + d.str() +
-             ".");
-      }
-      spec.series_every = d.to_double();
-    }
-    // Overflow-safe job count.
-    {
-      int64_t total = static_cast<int64_t>(spec.seeds.size());
-      for (const Axis& a : spec.axes) {
-        if (total > kMaxJobs / static_cast<int64_t>(a.size())) {
-          fail("spec key axes makes more than 100000000 jobs.");
-        }
-        total *= static_cast<int64_t>(a.size());
-      }
-      if (total > kMaxJobs) fail("spec key axes makes more than 100000000 jobs.");
-    }
-    if (j.contains("cells") && j["cells"] != json(spec.cells())) {
-      fail("spec key cells says " + describe(j["cells"]) + " but the axes make " +
-           std::to_string(spec.cells()) + " cells.");
-    }
-    if (j.contains("jobs") && j["jobs"] != json(spec.jobs())) {
-      fail("spec key jobs says " + describe(j["jobs"]) + " but the spec makes " +
-           std::to_string(spec.jobs()) + " jobs.");
-    }
+    spec.name = parse_name(j);
+    spec.description = parse_description(j);
+    if (j.contains("scenario")) spec.base = parse_base_scenario(j["scenario"]);
+    if (j.contains("axes")) spec.axes = parse_axes(j["axes"], spec.base);
+    spec.seeds = parse_seeds(j);
+    if (j.contains("series_every")) spec.series_every = parse_series_every(j["series_every"]);
+    check_job_count(spec);
+    check_totals(j, spec);
     return spec;
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(prefix(origin, e.what()));
@@ -549,168 +585,6 @@ nlohmann::json spec_show_json(const Spec& spec) {
   j["cells"] = spec.cells();
   j["jobs"] = spec.jobs();
   return j;
-}
-
-Spec load_spec_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read spec file " + path + ".");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  json j;
-  try {
-    j = json::parse(buffer.str());
-  } catch (const json::parse_error& e) {
-    // what() is "[json.exception.parse_error.101] parse error at line 1, column 2: ...".
-    std::string detail = e.what();
-    if (auto pos = detail.find("] "); pos != std::string::npos) detail.erase(0, pos + 2);
-    throw std::invalid_argument("spec file " + path + " is not valid JSON (" + detail + ").");
-  }
-  return parse_spec(j, "spec file " + path);
-}
-
-Spec load_spec(const std::string& name_or_path) {
-  if (is_preset(name_or_path)) return load_preset(name_or_path);
-  std::ifstream probe(name_or_path);
-  if (!probe) {
-    std::string names;
-    for (const PresetInfo& p : presets()) names += (names.empty() ? "" : ", ") + p.name;
-    throw std::invalid_argument("\"" + name_or_path + "\" is neither a preset (" + names +
-                                ") nor a readable spec file.");
-  }
-  return load_spec_file(name_or_path);
-}
-
-// ---- Jobs -------------------------------------------------------------------------------
-
-Job job_at(const Spec& spec, int64_t index) {
-  if (index < 0 || index >= spec.jobs()) {
-    throw std::out_of_range("job index " + std::to_string(index) + " is outside 0.." +
-                            std::to_string(spec.jobs() - 1));
-  }
-  Job job;
-  job.index = index;
-  const auto nseeds = static_cast<int64_t>(spec.seeds.size());
-  job.seed = spec.seeds[static_cast<size_t>(index % nseeds)];
-  int64_t rest = index / nseeds;
-  std::vector<size_t> position(spec.axes.size());
-  for (size_t a = spec.axes.size(); a-- > 0;) {
-    const auto n = static_cast<int64_t>(spec.axes[a].size());
-    position[a] = static_cast<size_t>(rest % n);
-    rest /= n;
-  }
-  for (size_t a = 0; a < spec.axes.size(); ++a) {
-    for (const AxisField& f : spec.axes[a].fields) job.values.push_back(f.values[position[a]]);
-  }
-  return job;
-}
-
-std::vector<Job> enumerate_jobs(const Spec& spec) {
-  std::vector<Job> out;
-  const int64_t n = spec.jobs();
-  out.reserve(static_cast<size_t>(n));
-  for (int64_t i = 0; i < n; ++i) out.push_back(job_at(spec, i));
-  return out;
-}
-
-std::string job_key(const Spec& spec, std::span<const Value> values, uint64_t seed) {
-  std::string key;
-  const auto fields = spec.fields();
-  for (size_t i = 0; i < fields.size() && i < values.size(); ++i) {
-    key += fields[i]->field + "=" + values[i].str() + ";";
-  }
-  return key + "seed=" + std::to_string(seed);
-}
-
-sim::Scenario job_scenario(const Spec& spec, std::span<const Value> values) {
-  const auto fields = spec.fields();
-  if (values.size() != fields.size()) {
-    throw std::invalid_argument("a job of spec " + spec.name + " needs " +
-                                std::to_string(fields.size()) + " axis values, not " +
-                                std::to_string(values.size()) + ".");
-  }
-  json overrides = json::object();
-  for (size_t i = 0; i < fields.size(); ++i) {
-    set_path(overrides, fields[i]->field, values[i].to_json(fields[i]->kind));
-  }
-  return scenario_from_json(overrides, spec.base);
-}
-
-nlohmann::json job_scenario_json(const Spec& spec, std::span<const Value> values) {
-  return scenario_to_json(job_scenario(spec, values));
-}
-
-// ---- Resume / extend ----------------------------------------------------------------------
-
-std::string spec_change_error(const Spec& stored, const Spec& given) {
-  if (stored.name != given.name) {
-    return "the search name differs (stored \"" + stored.name + "\", given \"" + given.name +
-           "\").";
-  }
-  // Base scenario: fields swept by the axes are overridden in every job, so only the others
-  // must agree.
-  std::set<std::string> swept;
-  for (const AxisField* f : stored.fields()) swept.insert(f->field);
-  json a = scenario_to_json(stored.base), b = scenario_to_json(given.base);
-  for (const auto& [key, value] : a.items()) {
-    if (value.is_object()) {
-      for (const auto& [sub, v] : value.items()) {
-        if (!swept.count(key + "." + sub) && b[key][sub] != v) {
-          return "scenario key " + key + "." + sub + " differs (stored " + v.dump() + ", given " +
-                 b[key][sub].dump() + ").";
-        }
-      }
-    } else if (!swept.count(key) && b[key] != value) {
-      return "scenario key " + key + " differs (stored " + value.dump() + ", given " +
-             b[key].dump() + ").";
-    }
-  }
-  if (stored.series_every != given.series_every) {
-    return "series_every differs (stored " + Decimal::from_double(stored.series_every).str() +
-           ", given " + Decimal::from_double(given.series_every).str() + ").";
-  }
-  if (stored.axes.size() != given.axes.size()) {
-    return "the stored search has " + std::to_string(stored.axes.size()) +
-           " axes and the given spec " + std::to_string(given.axes.size()) + ".";
-  }
-  for (size_t i = 0; i < stored.axes.size(); ++i) {
-    const std::string fs = field_list(stored.axes[i]), fg = field_list(given.axes[i]);
-    if (fs != fg) {
-      return "axis " + std::to_string(i + 1) + " sweeps " + fs + " in the stored search but " + fg +
-             " in the given spec.";
-    }
-    for (size_t k = 0; k < stored.axes[i].fields.size(); ++k) {
-      if (stored.axes[i].fields[k].column != given.axes[i].fields[k].column) {
-        return "axis " + fs + " has column " + stored.axes[i].fields[k].column +
-               " in the stored search but " + given.axes[i].fields[k].column +
-               " in the given spec.";
-      }
-    }
-    const auto ts = tuples(stored.axes[i]), tg_list = tuples(given.axes[i]);
-    const std::set<std::vector<Value>> tg(tg_list.begin(), tg_list.end());
-    for (const auto& t : ts) {
-      if (!tg.count(t)) {
-        return "axis " + fs + " drops value " + tuple_str(t) +
-               " of the stored search (a spec may only add values or seeds).";
-      }
-    }
-  }
-  const std::set<uint64_t> given_seeds(given.seeds.begin(), given.seeds.end());
-  for (uint64_t s : stored.seeds) {
-    if (!given_seeds.count(s)) {
-      return "the given spec drops seed " + std::to_string(s) +
-             " of the stored search (a spec may only add values or seeds).";
-    }
-  }
-  return {};
-}
-
-bool spec_extends(const Spec& stored, const Spec& given) {
-  if (!spec_change_error(stored, given).empty()) return false;
-  if (given.seeds.size() != stored.seeds.size()) return true;
-  for (size_t i = 0; i < stored.axes.size(); ++i) {
-    if (given.axes[i].size() != stored.axes[i].size()) return true;
-  }
-  return false;
 }
 
 }  // namespace swarmgrid

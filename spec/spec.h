@@ -1,9 +1,9 @@
 #pragma once
 
-// Search specs (DESIGN §3, issue 3 "Search specs and presets"): a base scenario, axes over
-// scenario fields, seeds; jobs are the cartesian product, numbered deterministically but
-// identified by their axis values and seed (job_key). The JSON format is documented in
-// docs/spec.md.
+// Search specs: a base scenario, axes over scenario fields, seeds; jobs are the cartesian
+// product, numbered deterministically but identified by their axis values and seed (job_key;
+// docs/design.md, "Job identity"). The JSON format is documented in docs/spec.md. Parsing is
+// in spec.cpp, jobs and resume/extend rules in jobs.cpp, the presets in presets.cpp.
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -55,7 +55,13 @@ struct Axis {
   std::vector<AxisField> fields;
   size_t size() const { return fields.empty() ? 0 : fields.front().values.size(); }
   bool zipped() const { return fields.size() > 1; }
+  // The values of every field at position i (one value unless zipped).
+  std::vector<Value> values_at(size_t i) const;
+  // "groups" or, zipped, "robots_per_group+arena".
+  std::string field_names() const;
 };
+// "3" for one value, "(3, 100)" for a zipped tuple.
+std::string tuple_text(const std::vector<Value>& values);
 
 struct Spec {
   std::string name;             // [A-Za-z0-9._-]+

@@ -7,12 +7,14 @@
 #include <cstdio>
 #include <iomanip>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <random>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "proto/sim_result.h"
 #include "proto/wire.h"
 #include "sim/run.h"
 #include "sim/version.h"
@@ -84,6 +86,12 @@ class Session {
   // Liveness ran out (or never started): schedule the next attempt. False when patience is
   // exhausted.
   bool schedule_retry(const std::string& why);
+  // The steps of one turn of loop(); each returns an exit code when the worker must stop.
+  std::optional<int> check_stop(int stop_requests);
+  std::optional<int> run_timers(Clock::time_point now);
+  bool poll(Clock::time_point now, bool& pool_ready, bool& socket_ready);
+  void collect_finished();
+  std::optional<int> read_socket();
   void handle(const proto::Message& message, int& exit_code);
   void send(const proto::Message& message);
   void flush(bool allow_requests);
@@ -226,94 +234,122 @@ void Session::handle(const proto::Message& message, int& exit_code) {
   // HEARTBEAT: being heard is all it says.
 }
 
+// Two stop requests: hand the running jobs back in BYE and leave at once. One: take no more
+// jobs, and leave once the running ones are reported.
+std::optional<int> Session::check_stop(int stops) {
+  if (stops >= 2) {
+    if (state_ == State::connected) {
+      send(proto::Bye{running_});
+      socket_->set(zmq::sockopt::linger, 1000);
+    }
+    log_ << "worker: stopping now, handing back " << running_.size() << " job(s)" << std::endl;
+    pool_.abandon();
+    return kExitDone;
+  }
+  if (stops == 1 && !stopping_) {
+    stopping_ = true;
+    log_ << "worker: stopping: finishing " << running_.size() << " job(s) in flight" << std::endl;
+  }
+  if (stopping_ && running_.empty() && (outbox_.empty() || state_ == State::disconnected)) {
+    if (state_ == State::connected) {
+      send(proto::Bye{});
+      socket_->set(zmq::sockopt::linger, 1000);
+    }
+    log_ << "worker: stopped" << std::endl;
+    return kExitDone;
+  }
+  return std::nullopt;
+}
+
+// Reconnect when due, give up on a silent coordinator, heartbeat when quiet.
+std::optional<int> Session::run_timers(Clock::time_point now) {
+  if (state_ == State::disconnected && now >= reconnect_at_) connect();
+  if (state_ != State::disconnected && now - last_heard_ > liveness()) {
+    std::string why = state_ == State::registering
+                          ? "no reply from the coordinator at " + options_.endpoint
+                          : "lost the coordinator at " + options_.endpoint;
+    why += " (silent for " + seconds_text(seconds_between(last_heard_, now)) + ")";
+    if (!schedule_retry(why)) return kExitNoCoordinator;
+  }
+  if (state_ != State::disconnected && now - last_sent_ >= milliseconds(interval_ms_)) {
+    send(proto::Heartbeat{});
+  }
+  return std::nullopt;
+}
+
+// Waits for the pool's wake-up pipe or the socket, at most 100 ms (the stop flag is looked at
+// this often) or until the next reconnect. False when interrupted by a signal.
+bool Session::poll(Clock::time_point now, bool& pool_ready, bool& socket_ready) {
+  zmq_pollitem_t items[2] = {{nullptr, pool_.wake_fd(), ZMQ_POLLIN, 0},
+                             {nullptr, 0, ZMQ_POLLIN, 0}};
+  int count = 1;
+  if (socket_) {
+    items[1].socket = socket_->handle();
+    count = 2;
+  }
+  auto next = now + milliseconds(100);
+  if (state_ == State::disconnected) next = std::min(next, reconnect_at_);
+  const auto wait = std::chrono::duration_cast<milliseconds>(next - now).count();
+  if (zmq_poll(items, count, static_cast<long>(std::max<int64_t>(wait, 0))) < 0) {
+    if (zmq_errno() == EINTR) return false;
+    throw zmq::error_t();
+  }
+  pool_ready = (items[0].revents & ZMQ_POLLIN) != 0;
+  socket_ready = count == 2 && (items[1].revents & ZMQ_POLLIN) != 0;
+  return true;
+}
+
+// Finished jobs leave the running list and wait in the outbox.
+void Session::collect_finished() {
+  pool_.drain();
+  for (proto::Message& outcome : pool_.take_finished()) {
+    const proto::Lease lease = std::visit(
+        [](const auto& m) -> proto::Lease {
+          if constexpr (requires { m.lease; }) {
+            return m.lease;
+          } else {
+            return {};
+          }
+        },
+        outcome);
+    std::erase(running_, lease);
+    outbox_.push_back(std::move(outcome));
+  }
+}
+
+// Every waiting message from the coordinator; a malformed one is logged and ignored, another
+// protocol version ends the worker.
+std::optional<int> Session::read_socket() {
+  proto::Envelope envelope;
+  int exit_code = -1;
+  while (socket_ && proto::receive(*socket_, false, envelope)) {
+    last_heard_ = last_contact_ = Clock::now();
+    try {
+      handle(proto::decode(envelope.frames), exit_code);
+    } catch (const proto::DecodeError& e) {
+      if (e.kind() == proto::DecodeError::Kind::protocol_mismatch) {
+        log_ << "worker: the coordinator at " << options_.endpoint << " speaks protocol "
+             << e.peer_protocol() << ", this worker " << proto::kProtocolVersion << "; exiting"
+             << std::endl;
+        return kExitRefused;
+      }
+      log_ << "worker: ignored a malformed message: " << e.what() << std::endl;
+    }
+    if (exit_code >= 0) return exit_code;
+  }
+  return std::nullopt;
+}
+
 int Session::loop(const std::atomic<int>& stop_requests) {
   while (true) {
     const auto now = Clock::now();
-    const int stops = stop_requests.load();
-    if (stops >= 2) {
-      if (state_ == State::connected) {
-        send(proto::Bye{running_});
-        socket_->set(zmq::sockopt::linger, 1000);
-      }
-      log_ << "worker: stopping now, handing back " << running_.size() << " job(s)" << std::endl;
-      pool_.abandon();
-      return kExitDone;
-    }
-    if (stops == 1 && !stopping_) {
-      stopping_ = true;
-      log_ << "worker: stopping: finishing " << running_.size() << " job(s) in flight" << std::endl;
-    }
-    if (stopping_ && running_.empty() && (outbox_.empty() || state_ == State::disconnected)) {
-      if (state_ == State::connected) {
-        send(proto::Bye{});
-        socket_->set(zmq::sockopt::linger, 1000);
-      }
-      log_ << "worker: stopped" << std::endl;
-      return kExitDone;
-    }
-
-    // Timers: reconnect, liveness, heartbeat.
-    if (state_ == State::disconnected && now >= reconnect_at_) connect();
-    if (state_ != State::disconnected && now - last_heard_ > liveness()) {
-      std::string why = state_ == State::registering
-                            ? "no reply from the coordinator at " + options_.endpoint
-                            : "lost the coordinator at " + options_.endpoint;
-      why += " (silent for " + seconds_text(seconds_between(last_heard_, now)) + ")";
-      if (!schedule_retry(why)) return kExitNoCoordinator;
-    }
-    if (state_ != State::disconnected && now - last_sent_ >= milliseconds(interval_ms_)) {
-      send(proto::Heartbeat{});
-    }
-
-    zmq_pollitem_t items[2] = {{nullptr, pool_.wake_fd(), ZMQ_POLLIN, 0},
-                               {nullptr, 0, ZMQ_POLLIN, 0}};
-    int count = 1;
-    if (socket_) {
-      items[1].socket = socket_->handle();
-      count = 2;
-    }
-    auto next = now + milliseconds(100);  // the stop flag is looked at this often
-    if (state_ == State::disconnected) next = std::min(next, reconnect_at_);
-    const auto wait = std::chrono::duration_cast<milliseconds>(next - now).count();
-    if (zmq_poll(items, count, static_cast<long>(std::max<int64_t>(wait, 0))) < 0) {
-      if (zmq_errno() == EINTR) continue;
-      throw zmq::error_t();
-    }
-
-    if (items[0].revents & ZMQ_POLLIN) {
-      pool_.drain();
-      for (proto::Message& outcome : pool_.take_finished()) {
-        const proto::Lease lease = std::visit(
-            [](const auto& m) -> proto::Lease {
-              if constexpr (requires { m.lease; }) {
-                return m.lease;
-              } else {
-                return {};
-              }
-            },
-            outcome);
-        std::erase(running_, lease);
-        outbox_.push_back(std::move(outcome));
-      }
-    }
-    if (count == 2 && (items[1].revents & ZMQ_POLLIN)) {
-      proto::Envelope envelope;
-      int exit_code = -1;
-      while (socket_ && proto::receive(*socket_, false, envelope)) {
-        last_heard_ = last_contact_ = Clock::now();
-        try {
-          handle(proto::decode(envelope.frames), exit_code);
-        } catch (const proto::DecodeError& e) {
-          if (e.kind() == proto::DecodeError::Kind::protocol_mismatch) {
-            log_ << "worker: the coordinator at " << options_.endpoint << " speaks protocol "
-                 << e.peer_protocol() << ", this worker " << proto::kProtocolVersion << "; exiting"
-                 << std::endl;
-            return kExitRefused;
-          }
-          log_ << "worker: ignored a malformed message: " << e.what() << std::endl;
-        }
-        if (exit_code >= 0) return exit_code;
-      }
+    if (const auto code = check_stop(stop_requests.load())) return *code;
+    if (const auto code = run_timers(now)) return *code;
+    bool pool_ready = false, socket_ready = false;
+    if (!poll(now, pool_ready, socket_ready)) continue;
+    if (pool_ready) collect_finished();
+    if (socket_ready) {
+      if (const auto code = read_socket()) return *code;
     }
     flush(true);
   }
@@ -327,22 +363,7 @@ proto::Result simulate_job(const proto::Job& job) {
   run_options.series_every = job.series_every;
   const auto start = Clock::now();
   const sim::RunResult run = sim::run(scenario, job.seed, run_options);
-  proto::Result r;
-  r.lease = job.lease;
-  r.seed = run.seed;
-  r.sim_version = run.sim_version;
-  r.cost = run.cost;
-  r.d = run.final.d;
-  r.u = run.final.u;
-  r.pc = run.final.pc;
-  r.d_groups = run.final.d_groups;
-  r.u_groups = run.final.u_groups;
-  r.pc_groups = run.final.pc_groups;
-  r.steps = run.steps;
-  for (const sim::SeriesRow& row : run.series) {
-    r.series.push_back(proto::SeriesRow{row.t, row.d, row.u, row.pc, row.pc_groups});
-  }
-  r.wall_seconds = seconds_between(start, Clock::now());
+  const proto::Result r = proto::to_wire(run, job.lease, seconds_between(start, Clock::now()));
   // JSON has no NaN or infinity: say so instead of sending an unreadable message.
   bool finite = std::isfinite(r.cost) && std::isfinite(r.d) && std::isfinite(r.u) &&
                 std::isfinite(r.pc) && all_finite(r.d_groups) && all_finite(r.u_groups) &&

@@ -1,8 +1,8 @@
 #pragma once
 
-// The stateless worker (DESIGN §4, issue 3 "Worker"): connects a DEALER to the coordinator,
-// registers, keeps exactly `threads` jobs in flight on a pool of simulation threads (off the
-// socket thread), and reports each result. One poll loop on the socket thread watches the
+// The stateless worker (docs/design.md, "Coordinator and workers"): connects a DEALER to the
+// coordinator, registers, keeps exactly `threads` jobs in flight on a pool of simulation threads
+// (off the socket thread), and reports each result. One poll loop on the socket thread watches the
 // socket, the pool's wake-up pipe and the timers (heartbeat, liveness, reconnect).
 //
 // If the coordinator goes silent for kLiveness heartbeat intervals the worker drops the socket

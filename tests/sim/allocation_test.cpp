@@ -1,7 +1,7 @@
-// No heap allocation inside a step (issue 2): this executable replaces the global operator
-// new/delete with counting versions; after a World is built, 1,000 step() calls must not
-// allocate at all, on the paper run, with bollards, and in dense crowds where the fast path's
-// rebuild and fallback branches run.
+// No heap allocation inside a step (docs/design.md, "Speed without allocation"): this executable
+// replaces the global operator new/delete with counting versions; after a World is built, 1,000
+// step() calls must not allocate at all, on the paper run, with bollards, and in dense crowds where
+// the fast path's rebuild and fallback branches run.
 
 #include <gtest/gtest.h>
 

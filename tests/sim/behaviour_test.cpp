@@ -1,7 +1,7 @@
-// Behaviour over many seeds (issue 2, "Behaviour"): a 200 cm arena, no bollards, seeds 1–10,
+// Behaviour over many seeds: a 200 cm arena, no bollards, seeds 1–10,
 // medians (the mean of the 5th and 6th of the 10 sorted values). The reference figures in the
-// comments are the issue's, from the reference simulator. The medians measured here are printed
-// as "[measured]" lines.
+// comments come from the reference simulator the task was specified with. The medians measured here
+// are printed as "[measured]" lines.
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,7 @@
-// Positional contacts (DESIGN §2): overlapping discs pushed apart along the line of centres by
-// exactly the overlap, half each between robots, all of it onto the robot against a fixed
-// bollard; one pass over pairs i < j, then bollards, then walls (centres clamped into [r, W−r]).
+// Positional contacts (docs/design.md, "Contacts"): overlapping discs pushed apart along the line
+// of centres by exactly the overlap, half each between robots, all of it onto the robot against a
+// fixed bollard; one pass over pairs i < j, then bollards, then walls (centres clamped into [r,
+// W−r]).
 
 #include "sim/contacts.h"
 
@@ -182,10 +183,10 @@ TEST_P(Contacts, CrowdedPaperRunOverlapStaysBounded) {
 }
 
 // ---- One sub-step against an independent model ------------------------------------------------
-// DESIGN §2 written out here with libm and no simulator code: kinematics with the mid-step
-// heading, one pass over pairs i < j in index order (coincident centres split along +x), then
-// each robot against each bollard, then walls. From the world's own state before a sub-step, the
-// world after it must agree to 1e-9 cm (only libm-vs-sim::trig rounding differs); a different
+// The model of docs/design.md written out here with libm and no simulator code: kinematics with the
+// mid-step heading, one pass over pairs i < j in index order (coincident centres split along +x),
+// then each robot against each bollard, then walls. From the world's own state before a sub-step,
+// the world after it must agree to 1e-9 cm (only libm-vs-sim::trig rounding differs); a different
 // pair order or an iterated solver would differ by up to the overlaps, i.e. millimetres.
 struct RefState {
   std::vector<double> x, y, hc, hs, vl, vr;

@@ -1,5 +1,6 @@
-// Determinism (DESIGN §2): a job (scenario, controller, seed) gives bit-identical results; the
-// duration never changes what happens earlier; threads running other jobs change nothing.
+// Determinism (docs/design.md, "Determinism"): a job (scenario, controller, seed) gives
+// bit-identical results; the duration never changes what happens earlier; threads running other
+// jobs change nothing.
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
-// Differential drive with noise off (DESIGN §2, Kinematics): v = (vl + vr)/2, ω = (vr − vl)/5.1,
-// the position advances by v·dt along the mid-step heading θ + ω·dt/2, then θ += ω·dt.
+// Differential drive with noise off (docs/design.md, "Kinematics"): v = (vl + vr)/2, ω = (vr −
+// vl)/5.1, the position advances by v·dt along the mid-step heading θ + ω·dt/2, then θ += ω·dt.
 
 #include <gtest/gtest.h>
 

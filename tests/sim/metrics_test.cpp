@@ -1,4 +1,4 @@
-// The paper's metrics (DESIGN §2): d(t) = Σ_groups diameter, U = Σ_{t=1..T} t·d(t),
+// The paper's metrics (docs/design.md, "Metrics"): d(t) = Σ_groups diameter, U = Σ_{t=1..T} t·d(t),
 // u = 1/(4 r0²) Σ ‖p_i − centroid of its group‖², pc = Σ_k lc_k / r with links < 4 r0.
 
 #include "sim/metrics.h"

@@ -1,6 +1,7 @@
-// Motor noise (DESIGN §2): each control period each wheel's speed (command × 12.8) is multiplied
-// by an independent factor uniform in [0.95, 1.05), then clamped to ±12.8; drawn left then right,
-// robots in index order, from the job's motor-noise stream, and held for the period's sub-steps.
+// Motor noise (docs/design.md, "Noise"): each control period each wheel's speed (command × 12.8) is
+// multiplied by an independent factor uniform in [0.95, 1.05), then clamped to ±12.8; drawn left
+// then right, robots in index order, from the job's motor-noise stream, and held for the period's
+// sub-steps.
 
 #include <gtest/gtest.h>
 
@@ -89,9 +90,9 @@ TEST(Noise, FullCommandsNeverExceedMaxSpeed) {
   EXPECT_LT(lo, 0.951 * 12.8);
 }
 
-// The exact draw order of DESIGN §2: once per control period per wheel, left then right, robots
-// in index order, factor = uniform in [1 − noise, 1 + noise) from Rng(seed, motor_noise); the
-// world's construction sets the wheels once (t = 0) and every step() once more.
+// The exact draw order of docs/design.md ("Noise"): once per control period per wheel, left then
+// right, robots in index order, factor = uniform in [1 − noise, 1 + noise) from Rng(seed,
+// motor_noise); the world's construction sets the wheels once (t = 0) and every step() once more.
 TEST(Noise, DrawOrderFollowsDesign) {
   sim::Scenario s = simtest::quiet_scenario(1, 3, 400);
   s.motor_noise = 0.05;

@@ -1,4 +1,4 @@
-// Fast path vs oracle (issue 2): broad-phase contacts and the grid-walking sensor must give the
+// Fast path vs oracle: broad-phase contacts and the grid-walking sensor must give the
 // same state as plain all-pairs contacts and the every-disc sensor, bit for bit, every step.
 
 #include <gtest/gtest.h>

@@ -1,8 +1,8 @@
-// The line-of-sight sensor (DESIGN §2): camera 3.7 cm ahead of the centre; pixels 29 and 30 look
-// along φ = ∓Δ/2 (Δ = 60°/59); a disc at distance d and bearing φ spans
-// [φ − atan(R/d), φ + atan(R/d)] and is drawn on pixel p when the span meets the open interval
-// (φ_p − fΔ, φ_p + fΔ), f the footprint (1 by default). Each pixel keeps the nearest disc.
-// I = 1 if either pixel holds the own group, else 2 if both hold a disc, else 0.
+// The line-of-sight sensor (docs/design.md, "Sensor"): camera 3.7 cm ahead of the centre; pixels 29
+// and 30 look along φ = ∓Δ/2 (Δ = 60°/59); a disc at distance d and bearing φ spans [φ − atan(R/d),
+// φ + atan(R/d)] and is drawn on pixel p when the span meets the open interval (φ_p − fΔ, φ_p +
+// fΔ), f the footprint (1 by default). Each pixel keeps the nearest disc. I = 1 if either pixel
+// holds the own group, else 2 if both hold a disc, else 0.
 //
 // So with f = 1: pixel 29 covers (−3Δ/2, Δ/2) and pixel 30 covers (−Δ/2, 3Δ/2). For a disc left
 // of the heading (lateral l > 0) the lower edge e(l) = atan2(l, a) − atan(R/hypot(a, l)) (a its

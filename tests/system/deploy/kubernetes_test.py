@@ -146,7 +146,7 @@ def main():
     cores = int(cpu[:-1]) / 1000 if cpu.endswith("m") else float(cpu)
     check(float(wflags.get("--threads", "0")) == cores, "worker --threads != its cpu request")
 
-    # Flags exist in the CLI (issue 5's CURVE flags once `swarmgrid keygen` is built).
+    # Flags exist in the CLI (the CURVE flags once `swarmgrid keygen` is built).
     top = subprocess.run([exe, "--help"], capture_output=True, text=True).stdout
     have_curve = re.search(r"^ +keygen ", top, re.M) is not None
     curve = {"--curve-secret", "--allow", "--coordinator-key"}
@@ -154,7 +154,7 @@ def main():
         helptext = subprocess.run([exe, cmd, "--help"], capture_output=True, text=True).stdout
         for f in flags:
             if f in curve and not have_curve:
-                print("note: %s %s (issue 5) not checked: this build has no keygen" % (cmd, f))
+                print("note: %s %s (a CURVE flag) not checked: this build has no keygen" % (cmd, f))
                 continue
             check(f in helptext, "swarmgrid %s has no flag %s" % (cmd, f))
 

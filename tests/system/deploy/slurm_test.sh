@@ -52,7 +52,7 @@ if [ "$part" = static+array ]; then
     grep -qi 'shared.memory' "$src/$f" || fail "$f does not say why one host holds the database"
   done
   grep -q '^srun .*\(--ntasks-per-node=1\)' "$src/swarmgrid.sbatch" || fail "no srun of workers per node"
-  # Flags used against `--help`; the CURVE flags of issue 5 once keygen exists.
+  # Flags used against `--help`; the CURVE flags once keygen exists.
   have_curve=0; has_keygen && have_curve=1
   for f in swarmgrid.sbatch swarmgrid-array.sbatch; do
     # Join continuation lines, then take each "$SWARMGRID" CMD ... line.
@@ -65,7 +65,7 @@ if [ "$part" = static+array ]; then
       rest=${line#*\"\$SWARMGRID\" }   # srun's own options come before "$SWARMGRID"
       for flag in $(echo " $rest" | grep -o -- ' --[a-z-]*' | sort -u); do
         case "$flag" in --curve-secret|--allow|--coordinator-key)
-          [ $have_curve = 0 ] && { echo "note: $flag (issue 5) not checked: no keygen in this build"; continue; } ;;
+          [ $have_curve = 0 ] && { echo "note: $flag (a CURVE flag) not checked: no keygen in this build"; continue; } ;;
         esac
         echo "$help" | grep -q -- "$flag" || fail "$f: swarmgrid $cmd has no $flag"
       done
@@ -92,7 +92,7 @@ fi
 
 # curve: the main script, coordinator + one srun worker, on loopback through the fake Slurm.
 has_keygen || {
-  echo "SKIPPED: this build has no 'swarmgrid keygen' (issue 5): swarmgrid.sbatch NOT run" >&2
+  echo "SKIPPED: this build has no 'swarmgrid keygen': swarmgrid.sbatch NOT run" >&2
   exit 77; }
 port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')
 mkdir -p "$scratch/work" && cd "$scratch/work"

@@ -1,4 +1,4 @@
-// Every user-facing error of the `swarmgrid` CLI (issue 5 "Hostile input"), as a table: the
+// Every user-facing error of the `swarmgrid` CLI, as a table: the
 // arguments, the exact sentence it prints on stderr (its only output) and its exit code. The
 // sentences are recorded as printed now; a change to one is a change to the user interface and
 // must update this table. $DIR stands for the test's working directory.

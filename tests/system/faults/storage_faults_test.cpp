@@ -1,4 +1,4 @@
-// Storage faults (issue 5): the results file is read-only, a directory, another program's file,
+// Storage faults: the results file is read-only, a directory, another program's file,
 // from a future schema, truncated, corrupted, or its disk fills up mid-search. Each case runs
 // the real `swarmgrid` binary: it must answer with one sentence on stderr and a non-zero exit,
 // never lose what was stored (PRAGMA integrity_check = ok, every finished result still there)
@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "process.h"
-#include "sql.h"
 #include "spawn.h"
+#include "sql.h"
 
 namespace swarmgrid::test {
 namespace {
@@ -290,8 +290,8 @@ TEST_F(StorageFaults, FullDiskMidSearchKeepsResultsAndResumeFinishes) {
   const std::string summary = "search fill-the-disk stopped: ";
   const auto at = full.output.find(summary);
   ASSERT_NE(at, std::string::npos) << full.output;
-  EXPECT_EQ(full.output.substr(at + summary.size(), 40).rfind(
-                std::to_string(before.size()) + "/200 done", 0),
+  EXPECT_EQ(full.output.substr(at + summary.size(), 40)
+                .rfind(std::to_string(before.size()) + "/200 done", 0),
             0u)
       << full.output;
 

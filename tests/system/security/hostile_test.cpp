@@ -1,4 +1,4 @@
-// Hostile peers against a live coordinator (issue 5 "Hostile input"): raw DEALER sockets send
+// Hostile peers against a live coordinator: raw DEALER sockets send
 // garbage frames, oversized messages, wrong protocol versions, results for jobs never leased,
 // non-finite metrics, and a flood of READY from 200 fake workers, while a real worker runs the
 // search. The coordinator must keep serving it, store nothing from the bad peers, and log each
@@ -12,9 +12,9 @@
 #include <zmq.hpp>
 
 #include "process.h"
-#include "sql.h"
 #include "proto/codec.h"
 #include "proto/wire.h"
+#include "sql.h"
 
 namespace swarmgrid::test {
 namespace {

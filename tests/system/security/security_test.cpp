@@ -1,4 +1,4 @@
-// CURVE authentication as a user runs it (issue 5 "Authentication"): `swarmgrid keygen`, a
+// CURVE authentication as a user runs it: `swarmgrid keygen`, a
 // coordinator with --curve-secret/--allow, and workers with and without the right keys, as real
 // processes on loopback TCP. Public binds without keys are refused.
 
@@ -217,14 +217,16 @@ TEST(Endpoints, MalformedOnesAreRefusedWithTheirReason) {
             "inproc://NAME.");
   EXPECT_EQ(connect("tcp://127.0.0.1"),
             "the endpoint tcp://127.0.0.1 needs a host and a port: tcp://HOST:PORT.");
-  EXPECT_EQ(bind("tcp://:5555"), "the endpoint tcp://:5555 needs a host and a port: tcp://HOST:PORT.");
+  EXPECT_EQ(bind("tcp://:5555"),
+            "the endpoint tcp://:5555 needs a host and a port: tcp://HOST:PORT.");
   EXPECT_EQ(connect("tcp://*:5555"),
             "a worker cannot connect to tcp://*:5555: * is for binding; name the coordinator's "
             "host.");
   EXPECT_EQ(connect("tcp://10.0.0.1:*"),
             "a worker cannot connect to tcp://10.0.0.1:*: * is for binding; give the "
             "coordinator's port.");
-  EXPECT_EQ(bind("tcp://[::1:5555"), "the endpoint tcp://[::1:5555 has an unclosed [ in its IPv6 address.");
+  EXPECT_EQ(bind("tcp://[::1:5555"),
+            "the endpoint tcp://[::1:5555 has an unclosed [ in its IPv6 address.");
   EXPECT_EQ(bind("tcp://1.2.3.4:55a"),
             "the endpoint tcp://1.2.3.4:55a has port 55a, which is not a TCP port (1 to 65535, or "
             "* for any free port).");
