@@ -49,8 +49,9 @@ std::string endpoint_problem(const std::string& endpoint, EndpointUse use) {
     return {};
   }
   if (!starts_with(endpoint, "tcp://")) {
-    return "\"" + endpoint + "\" is not an endpoint: use tcp://HOST:PORT" +
-           ", ipc://PATH or inproc://NAME.";
+    // inproc:// is accepted (swarmgrid run uses it) but not suggested: no other process can
+    // reach it.
+    return "\"" + endpoint + "\" is not an endpoint: use tcp://HOST:PORT or ipc://PATH.";
   }
   const TcpAddress a = split_tcp(endpoint.substr(6));
   if (!a.ok) return "the endpoint " + endpoint + " has an unclosed [ in its IPv6 address.";
@@ -84,6 +85,15 @@ bool local_endpoint(const std::string& endpoint) {
   if (!starts_with(a.host, "127.")) return false;
   // 127.a.b.c with numeric parts only.
   return a.host.find_first_not_of("0123456789.") == std::string::npos;
+}
+
+bool ipv6_endpoint(const std::string& endpoint) {
+  return starts_with(endpoint, "tcp://[");
+}
+
+std::string bindable_endpoint(const std::string& endpoint) {
+  if (starts_with(endpoint, "tcp://localhost:")) return "tcp://127.0.0.1:" + endpoint.substr(16);
+  return endpoint;
 }
 
 }  // namespace swarmgrid::proto

@@ -13,7 +13,9 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
 
+#include "proto/endpoint.h"
 #include "proto/sim_result.h"
 #include "proto/wire.h"
 #include "sim/run.h"
@@ -72,6 +74,10 @@ class Session {
         backoff_ms_(options.backoff_initial_ms),
         rng_(std::random_device{}()) {
     name_ = options.name.empty() ? host_name() + "/" + std::to_string(::getpid()) : options.name;
+    // One per process run, kept across reconnects (READY's instance).
+    std::ostringstream instance;
+    instance << std::hex << std::setw(16) << std::setfill('0') << rng_();
+    instance_ = instance.str();
     last_contact_ = Clock::now();
     reconnect_at_ = last_contact_;  // connect at once
   }
@@ -103,6 +109,7 @@ class Session {
   Pool& pool_;
   const int threads_;
   std::string name_;
+  std::string instance_;
 
   std::unique_ptr<zmq::socket_t> socket_;
   State state_ = State::disconnected;
@@ -125,6 +132,7 @@ void Session::connect() {
   socket_ = std::make_unique<zmq::socket_t>(context_, zmq::socket_type::dealer);
   socket_->set(zmq::sockopt::linger, 0);
   socket_->set(zmq::sockopt::maxmsgsize, static_cast<int64_t>(2 * proto::kMaxBodyBytes));
+  if (proto::ipv6_endpoint(options_.endpoint)) socket_->set(zmq::sockopt::ipv6, 1);
   if (!options_.coordinator_key.empty()) {
     // z85 keys with their terminators (41 bytes), which libzmq decodes itself.
     const auto key = [this](int option, const std::string& z85) {
@@ -147,6 +155,7 @@ void Session::connect() {
   ready.host = host_name();
   ready.worker = name_;
   ready.threads = threads_;
+  ready.instance = instance_;
   state_ = State::registering;
   last_heard_ = Clock::now();
   requested_ = 0;
@@ -227,6 +236,12 @@ void Session::handle(const proto::Message& message, int& exit_code) {
          << std::endl;
     drop_socket();
     connect();
+  } else if (const auto* error = std::get_if<proto::Error>(&message)) {
+    // The coordinator refused something this worker sent: say so, and keep working.
+    log_ << "worker: the coordinator refused "
+         << (error->lease ? "the outcome of job " + std::to_string(error->lease->job)
+                          : std::string("a message"))
+         << ": " << error->error << std::endl;
   } else if (const auto* done = std::get_if<proto::Done>(&message)) {
     log_ << "worker: the search is finished (" << done->reason << "); exiting" << std::endl;
     exit_code = kExitDone;
@@ -261,8 +276,17 @@ std::optional<int> Session::check_stop(int stops) {
   return std::nullopt;
 }
 
-// Reconnect when due, give up on a silent coordinator, heartbeat when quiet.
+// Patience, reconnect, liveness, heartbeat. Not registered and nothing heard from any
+// coordinator for --patience: give up now, without waiting out a liveness period.
 std::optional<int> Session::run_timers(Clock::time_point now) {
+  if (state_ != State::connected && now - last_contact_ >= options_.patience) {
+    drop_socket();
+    log_ << "worker: giving up: no coordinator at " << options_.endpoint << " for "
+         << seconds_text(seconds_between(last_contact_, now)) << " (--patience "
+         << seconds_text(std::chrono::duration<double>(options_.patience).count()) << ")"
+         << std::endl;
+    return kExitNoCoordinator;
+  }
   if (state_ == State::disconnected && now >= reconnect_at_) connect();
   if (state_ != State::disconnected && now - last_heard_ > liveness()) {
     std::string why = state_ == State::registering
@@ -278,7 +302,8 @@ std::optional<int> Session::run_timers(Clock::time_point now) {
 }
 
 // Waits for the pool's wake-up pipe or the socket, at most 100 ms (the stop flag is looked at
-// this often) or until the next reconnect. False when interrupted by a signal.
+// this often), until the next reconnect, or until patience runs out while unregistered. False when
+// interrupted by a signal.
 bool Session::poll(Clock::time_point now, bool& pool_ready, bool& socket_ready) {
   zmq_pollitem_t items[2] = {{nullptr, pool_.wake_fd(), ZMQ_POLLIN, 0},
                              {nullptr, 0, ZMQ_POLLIN, 0}};
@@ -289,6 +314,10 @@ bool Session::poll(Clock::time_point now, bool& pool_ready, bool& socket_ready) 
   }
   auto next = now + milliseconds(100);
   if (state_ == State::disconnected) next = std::min(next, reconnect_at_);
+  if (state_ != State::connected) {
+    next = std::min(next,
+                    last_contact_ + std::chrono::duration_cast<Clock::duration>(options_.patience));
+  }
   const auto wait = std::chrono::duration_cast<milliseconds>(next - now).count();
   if (zmq_poll(items, count, static_cast<long>(std::max<int64_t>(wait, 0))) < 0) {
     if (zmq_errno() == EINTR) return false;
@@ -305,7 +334,9 @@ void Session::collect_finished() {
   for (proto::Message& outcome : pool_.take_finished()) {
     const proto::Lease lease = std::visit(
         [](const auto& m) -> proto::Lease {
-          if constexpr (requires { m.lease; }) {
+          if constexpr (std::is_same_v<std::decay_t<decltype(m)>, proto::Error>) {
+            return m.lease.value_or(proto::Lease{});
+          } else if constexpr (requires { m.lease; }) {
             return m.lease;
           } else {
             return {};

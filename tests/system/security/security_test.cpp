@@ -211,10 +211,9 @@ TEST(Endpoints, MalformedOnesAreRefusedWithTheirReason) {
   EXPECT_EQ(connect("tcp://127.0.0.1:0"),
             "the endpoint tcp://127.0.0.1:0 has port 0, which is not a TCP port (1 to 65535).");
   EXPECT_EQ(connect("nonsense"),
-            "\"nonsense\" is not an endpoint: use tcp://HOST:PORT, ipc://PATH or inproc://NAME.");
+            "\"nonsense\" is not an endpoint: use tcp://HOST:PORT or ipc://PATH.");
   EXPECT_EQ(bind("nonsense://here"),
-            "\"nonsense://here\" is not an endpoint: use tcp://HOST:PORT, ipc://PATH or "
-            "inproc://NAME.");
+            "\"nonsense://here\" is not an endpoint: use tcp://HOST:PORT or ipc://PATH.");
   EXPECT_EQ(connect("tcp://127.0.0.1"),
             "the endpoint tcp://127.0.0.1 needs a host and a port: tcp://HOST:PORT.");
   EXPECT_EQ(bind("tcp://:5555"),
