@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <iterator>
 #include <limits>
+#include <type_traits>
 
 namespace swarmgrid::proto {
 namespace {
@@ -75,19 +77,27 @@ struct Encoder {
   void operator()(const Done& m) { body["reason"] = m.reason; }
 };
 
-struct TypeName {
-  const char* operator()(const Ready&) { return "READY"; }
-  const char* operator()(const Request&) { return "REQUEST"; }
-  const char* operator()(const Result&) { return "RESULT"; }
-  const char* operator()(const Error&) { return "ERROR"; }
-  const char* operator()(const Heartbeat&) { return "HEARTBEAT"; }
-  const char* operator()(const Bye&) { return "BYE"; }
-  const char* operator()(const Welcome&) { return "WELCOME"; }
-  const char* operator()(const Refuse&) { return "REFUSE"; }
-  const char* operator()(const Job&) { return "JOB"; }
-  const char* operator()(const Reconnect&) { return "RECONNECT"; }
-  const char* operator()(const Done&) { return "DONE"; }
-};
+// The type frame of each message, in the order of the Message variant (messages.h): the one
+// list of message types.
+constexpr const char* kTypeNames[] = {"READY",     "REQUEST",   "RESULT",  "ERROR",
+                                      "HEARTBEAT", "BYE",       "WELCOME", "REFUSE",
+                                      "JOB",       "RECONNECT", "DONE"};
+static_assert(std::size(kTypeNames) == std::variant_size_v<Message>);
+
+template <typename T, size_t I = 0>
+constexpr size_t index_in_message() {
+  if constexpr (std::is_same_v<std::variant_alternative_t<I, Message>, T>) {
+    return I;
+  } else {
+    return index_in_message<T, I + 1>();
+  }
+}
+
+// "READY" for Ready, and so on.
+template <typename T>
+constexpr const char* name_of() {
+  return kTypeNames[index_in_message<T>()];
+}
 
 // --- decoding ---------------------------------------------------------------------------------
 
@@ -231,8 +241,53 @@ class Reader {
   std::vector<std::string> read_;
 };
 
+Result decode_result(Reader& r) {
+  Result m;
+  m.lease = r.lease("lease");
+  m.seed = r.unsigned64("seed");
+  m.sim_version = r.small("sim_version", 0, std::numeric_limits<int>::max());
+  m.cost = r.number("cost");
+  m.d = r.number("d");
+  m.u = r.number("u");
+  m.pc = r.number("pc");
+  m.d_groups = r.numbers("d_groups", kMaxGroups);
+  m.u_groups = r.numbers("u_groups", kMaxGroups);
+  m.pc_groups = r.numbers("pc_groups", kMaxGroups);
+  m.steps = r.integer("steps", 0, kMaxExactInteger);
+  const json& series = r.at("series");
+  if (!series.is_array()) fail("RESULT field 'series' is not an array");
+  if (series.size() > kMaxSeriesRows) fail("RESULT field 'series' is out of range");
+  for (size_t i = 0; i < series.size(); ++i) {
+    Reader sr(series[i], "RESULT series row " + std::to_string(i));
+    SeriesRow row;
+    row.t = sr.number("t");
+    row.d = sr.number("d");
+    row.u = sr.number("u");
+    row.pc = sr.number("pc");
+    row.pc_groups = sr.numbers("pc_groups", kMaxGroups);
+    sr.finish();
+    m.series.push_back(std::move(row));
+  }
+  m.wall_seconds = r.number("wall_seconds");
+  return m;
+}
+
+Bye decode_bye(Reader& r) {
+  const json& returned = r.at("returned");
+  if (!returned.is_array()) fail("BYE field 'returned' is not an array");
+  if (returned.size() > kMaxReturned) fail("BYE field 'returned' is out of range");
+  Bye m;
+  for (size_t i = 0; i < returned.size(); ++i) {
+    Reader lr(returned[i], "BYE lease " + std::to_string(i));
+    m.returned.push_back(
+        Lease{lr.integer("job", 0, kMaxExactInteger), lr.integer("token", 1, kMaxExactInteger)});
+    lr.finish();
+  }
+  return m;
+}
+
 Message decode_body(std::string_view type, Reader& r) {
-  if (type == "READY") {
+  if (type == name_of<Ready>()) {
     Ready m;
     m.sim_version = r.small("sim_version", 0, std::numeric_limits<int>::max());
     m.host = r.string("host");
@@ -241,65 +296,24 @@ Message decode_body(std::string_view type, Reader& r) {
     if (r.has("instance")) m.instance = r.string("instance");
     return m;
   }
-  if (type == "REQUEST") return Request{r.small("credit", 0, kMaxThreads)};
-  if (type == "RESULT") {
-    Result m;
-    m.lease = r.lease("lease");
-    m.seed = r.unsigned64("seed");
-    m.sim_version = r.small("sim_version", 0, std::numeric_limits<int>::max());
-    m.cost = r.number("cost");
-    m.d = r.number("d");
-    m.u = r.number("u");
-    m.pc = r.number("pc");
-    m.d_groups = r.numbers("d_groups", kMaxGroups);
-    m.u_groups = r.numbers("u_groups", kMaxGroups);
-    m.pc_groups = r.numbers("pc_groups", kMaxGroups);
-    m.steps = r.integer("steps", 0, kMaxExactInteger);
-    const json& series = r.at("series");
-    if (!series.is_array()) fail("RESULT field 'series' is not an array");
-    if (series.size() > kMaxSeriesRows) fail("RESULT field 'series' is out of range");
-    for (size_t i = 0; i < series.size(); ++i) {
-      Reader sr(series[i], "RESULT series row " + std::to_string(i));
-      SeriesRow row;
-      row.t = sr.number("t");
-      row.d = sr.number("d");
-      row.u = sr.number("u");
-      row.pc = sr.number("pc");
-      row.pc_groups = sr.numbers("pc_groups", kMaxGroups);
-      sr.finish();
-      m.series.push_back(std::move(row));
-    }
-    m.wall_seconds = r.number("wall_seconds");
-    return m;
-  }
-  if (type == "ERROR") {
+  if (type == name_of<Request>()) return Request{r.small("credit", 0, kMaxThreads)};
+  if (type == name_of<Result>()) return decode_result(r);
+  if (type == name_of<Error>()) {
     Error m;
     if (r.has("lease")) m.lease = r.lease("lease");
     m.error = r.string("error");
     return m;
   }
-  if (type == "HEARTBEAT") return Heartbeat{};
-  if (type == "BYE") {
-    const json& returned = r.at("returned");
-    if (!returned.is_array()) fail("BYE field 'returned' is not an array");
-    if (returned.size() > kMaxReturned) fail("BYE field 'returned' is out of range");
-    Bye m;
-    for (size_t i = 0; i < returned.size(); ++i) {
-      Reader lr(returned[i], "BYE lease " + std::to_string(i));
-      m.returned.push_back(
-          Lease{lr.integer("job", 0, kMaxExactInteger), lr.integer("token", 1, kMaxExactInteger)});
-      lr.finish();
-    }
-    return m;
-  }
-  if (type == "WELCOME") {
+  if (type == name_of<Heartbeat>()) return Heartbeat{};
+  if (type == name_of<Bye>()) return decode_bye(r);
+  if (type == name_of<Welcome>()) {
     Welcome m;
     m.search = r.string("search");
     m.heartbeat_ms = r.integer("heartbeat_ms", 1, 3'600'000);
     return m;
   }
-  if (type == "REFUSE") return Refuse{r.string("reason")};
-  if (type == "JOB") {
+  if (type == name_of<Refuse>()) return Refuse{r.string("reason")};
+  if (type == name_of<Job>()) {
     Job m;
     m.lease = r.lease("lease");
     m.seed = r.unsigned64("seed");
@@ -310,23 +324,19 @@ Message decode_body(std::string_view type, Reader& r) {
     if (m.series_every < 0) fail("JOB field 'series_every' is out of range");
     return m;
   }
-  if (type == "RECONNECT") return Reconnect{r.string("reason")};
-  if (type == "DONE") return Done{r.string("reason")};
+  if (type == name_of<Reconnect>()) return Reconnect{r.string("reason")};
+  if (type == name_of<Done>()) return Done{r.string("reason")};
   fail("unknown message type '" + printable(type) + "'");
 }
 
 bool known_type(std::string_view type) {
-  for (const char* t : {"READY", "REQUEST", "RESULT", "ERROR", "HEARTBEAT", "BYE", "WELCOME",
-                        "REFUSE", "JOB", "RECONNECT", "DONE"}) {
-    if (type == t) return true;
-  }
-  return false;
+  return std::find(std::begin(kTypeNames), std::end(kTypeNames), type) != std::end(kTypeNames);
 }
 
 }  // namespace
 
 const char* type_name(const Message& message) {
-  return std::visit(TypeName{}, message);
+  return kTypeNames[message.index()];
 }
 
 Frames encode(const Message& message, int protocol) {
