@@ -7,6 +7,7 @@
 
 #include "spec/scenario_json.h"
 #include "spec/spec.h"
+#include "strategy/strategy.h"
 
 namespace swarmgrid {
 namespace {
@@ -54,6 +55,16 @@ std::vector<Job> enumerate_jobs(const Spec& spec) {
   return out;
 }
 
+strategy::Box search_box(const Spec& spec) {
+  strategy::Box box;
+  for (const SpaceField& f : spec.space) {
+    box.lo.push_back(f.min);
+    box.hi.push_back(f.max);
+  }
+  box.decimals = kSpaceDecimals;
+  return box;
+}
+
 std::string job_key(const Spec& spec, std::span<const Value> values, uint64_t seed) {
   std::string key;
   const auto fields = spec.fields();
@@ -87,6 +98,24 @@ std::string spec_change_error(const Spec& stored, const Spec& given) {
   if (stored.name != given.name) {
     return "the search name differs (stored \"" + stored.name + "\", given \"" + given.name +
            "\").";
+  }
+  if (stored.adaptive() != given.adaptive()) {
+    return stored.adaptive() ? "the stored search is a method search and the given spec a grid."
+                             : "the stored search is a grid and the given spec a method search.";
+  }
+  if (stored.adaptive()) {
+    // A method's decisions depend on everything it was given: nothing may change.
+    const json a = spec_to_json(stored), b = spec_to_json(given);
+    for (const char* key : {"scenario", "space", "method", "seeds", "series_every"}) {
+      const json none;
+      const json& x = a.contains(key) ? a[key] : none;
+      const json& y = b.contains(key) ? b[key] : none;
+      if (x != y) {
+        return std::string("spec key ") + key + " differs (stored " + x.dump() + ", given " +
+               y.dump() + "); a method search cannot be changed or extended.";
+      }
+    }
+    return {};
   }
   // Base scenario: fields swept by the axes are overridden in every job, so only the others
   // must agree.
@@ -147,7 +176,7 @@ std::string spec_change_error(const Spec& stored, const Spec& given) {
 }
 
 bool spec_extends(const Spec& stored, const Spec& given) {
-  if (!spec_change_error(stored, given).empty()) return false;
+  if (stored.adaptive() || !spec_change_error(stored, given).empty()) return false;
   if (given.seeds.size() != stored.seeds.size()) return true;
   for (size_t i = 0; i < stored.axes.size(); ++i) {
     if (given.axes[i].size() != stored.axes[i].size()) return true;

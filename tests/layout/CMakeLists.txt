@@ -1,5 +1,5 @@
-# The tree's own rules: every #include follows the dependency table of docs/design.md, and
-# every C++ file is formatted.
+# The tree's own rules: every #include follows the dependency table of docs/design.md, every
+# C++ file is formatted, and every ctest label the docs tell a reader to run selects a test.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 add_test(NAME layout_includes
@@ -18,3 +18,8 @@ add_test(NAME layout_format
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_format.py
                  ${SWARMGRID_CLANG_FORMAT} ${PROJECT_SOURCE_DIR})
 set_tests_properties(layout_format PROPERTIES LABELS layout)
+
+add_test(NAME layout_labels
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_labels.py
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CTEST_COMMAND})
+set_tests_properties(layout_labels PROPERTIES LABELS layout)
