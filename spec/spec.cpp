@@ -471,7 +471,7 @@ void parse_method_search(const json& j, Spec& spec,
     }
     for (double v : {f.min, f.max}) {
       json overrides = json::object();
-      set_path(overrides, f.axis.field, v);
+      set_scenario_field(overrides, f.axis.field, v);
       try {
         (void)scenario_from_json(overrides, spec.base);
       } catch (const std::invalid_argument& e) {
@@ -530,32 +530,6 @@ void parse_method_search(const json& j, Spec& spec,
     const std::string what = e.what();
     fail(what.starts_with("method key") ? "spec " + what : what);
   }
-}
-
-std::string prefix(std::string_view origin, const std::string& message) {
-  if (origin.empty()) return message;
-  return std::string(origin) + ": " + message;
-}
-
-std::string field_list(const Axis& axis) {
-  std::string out;
-  for (const AxisField& f : axis.fields) out += (out.empty() ? "" : "+") + f.field;
-  return out;
-}
-
-std::vector<std::vector<Value>> tuples(const Axis& axis) {
-  std::vector<std::vector<Value>> out(axis.size());
-  for (size_t i = 0; i < axis.size(); ++i) {
-    for (const AxisField& f : axis.fields) out[i].push_back(f.values[i]);
-  }
-  return out;
-}
-
-std::string tuple_str(const std::vector<Value>& t) {
-  if (t.size() == 1) return t[0].str();
-  std::string out = "(";
-  for (size_t i = 0; i < t.size(); ++i) out += (i ? ", " : "") + t[i].str();
-  return out + ")";
 }
 
 }  // namespace
