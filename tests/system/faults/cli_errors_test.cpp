@@ -150,7 +150,7 @@ std::vector<Case> cases() {
       {{"spec", "show", "colour.json"},
        2,
        "swarmgrid: spec file colour.json: spec key colour is not allowed (top-level keys: name, "
-       "description, scenario, axes, seeds, series_every, cells, jobs)."},
+       "description, scenario, axes, seeds, series_every, cells, jobs, space, method)."},
       {{"spec", "show", "no-seeds.json"},
        2,
        "swarmgrid: spec file no-seeds.json: spec key seeds is missing (a count N for seeds 1..N, "
