@@ -1,6 +1,7 @@
 #pragma once
 
-// Physical constants of the e-puck as modelled by Enki, which the paper used (DESIGN §2).
+// Physical constants of the e-puck as modelled by Enki, which the paper used
+// (docs/design.md, "The simulation model").
 // Units: centimetres, seconds, radians.
 namespace swarmgrid::sim::epuck {
 

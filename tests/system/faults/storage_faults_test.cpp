@@ -1,4 +1,4 @@
-// Storage faults (issue 5): the results file is read-only, a directory, another program's file,
+// Storage faults: the results file is read-only, a directory, another program's file,
 // from a future schema, truncated, corrupted, or its disk fills up mid-search. Each case runs
 // the real `swarmgrid` binary: it must answer with one sentence on stderr and a non-zero exit,
 // never lose what was stored (PRAGMA integrity_check = ok, every finished result still there)

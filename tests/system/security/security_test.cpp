@@ -1,4 +1,4 @@
-// CURVE authentication as a user runs it (issue 5 "Authentication"): `swarmgrid keygen`, a
+// CURVE authentication as a user runs it: `swarmgrid keygen`, a
 // coordinator with --curve-secret/--allow, and workers with and without the right keys, as real
 // processes on loopback TCP. Public binds without keys are refused.
 
