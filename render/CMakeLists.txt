@@ -4,6 +4,7 @@ add_library(swarmgrid_render STATIC
   arena.cpp
   canvas.cpp
   colour.cpp
+  convergence_figure.cpp
   heatmap_figure.cpp
   heatmap_text.cpp
   table_text.cpp

@@ -223,6 +223,17 @@ struct CandidateSample {
   double cost = 0;
 };
 
+// One completed step of a method search (a strategy_states row with step > 0 and an
+// incumbent): the simulations the completed batches used, the strategy's incumbent then, and
+// that candidate's costs from the jobs of batches before `step` (the results it was judged
+// on), in job order.
+struct ConvergenceStep {
+  int64_t step = 0;
+  int64_t simulations_used = 0;
+  int64_t best_candidate = 0;
+  std::vector<double> costs;
+};
+
 // One coordinator run (provenance row).
 struct RunRow {
   double started_at = 0;
@@ -328,6 +339,8 @@ class Store {
   std::vector<CandidateSample> candidate_samples();
   // The candidate the latest step names as the strategy's answer, if any.
   std::optional<int64_t> strategy_best();
+  // Every completed step with an incumbent, by step (store/convergence.cpp).
+  std::vector<ConvergenceStep> convergence_steps();
 
  private:
   Store() = default;
