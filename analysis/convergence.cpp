@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "analysis/paper.h"
+
 namespace swarmgrid {
 
 std::vector<ConvergencePoint> convergence_curve(const std::vector<ConvergenceStep>& steps) {
@@ -18,6 +20,27 @@ std::vector<ConvergencePoint> convergence_curve(const std::vector<ConvergenceSte
     p.mean_cost = sum / static_cast<double>(s.costs.size());
     p.ln_mean_cost = std::log(p.mean_cost);
     out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<ConvergenceReference> grid_references(const Heatmap& h) {
+  std::vector<ConvergenceReference> out;
+  for (size_t y = 0; y < h.y_values.size(); ++y) {
+    for (size_t x = 0; x < h.x_values.size(); ++x) {
+      if (std::abs(h.x_values[x].to_double() - kPaperBestVl2) < 1e-9 &&
+          std::abs(h.y_values[y].to_double() - kPaperBestVr2) < 1e-9 && h.ln_cost[y][x]) {
+        out.push_back({"paper's controller, grid cell (-0.7, -1)", *h.ln_cost[y][x]});
+      }
+    }
+  }
+  if (h.best_x >= 0) {
+    const auto bx = static_cast<size_t>(h.best_x), by = static_cast<size_t>(h.best_y);
+    if (h.ln_cost[by][bx]) {
+      out.push_back(
+          {"grid's best cell (" + h.x_values[bx].str() + ", " + h.y_values[by].str() + ")",
+           *h.ln_cost[by][bx]});
+    }
   }
   return out;
 }

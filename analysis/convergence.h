@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/heatmap.h"
 #include "store/store.h"
 
 namespace swarmgrid {
@@ -37,5 +38,10 @@ struct ConvergenceReference {
   std::string label;
   double ln_mean_cost = 0;
 };
+
+// The references a paper grid gives (its vl2 × vr2 heatmap): the paper's controller, the cell
+// (−0.7, −1.0), and the grid's best cell, each with its ln(mean cost) there; a cell without
+// results gives no line.
+std::vector<ConvergenceReference> grid_references(const Heatmap& heatmap);
 
 }  // namespace swarmgrid

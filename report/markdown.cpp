@@ -175,6 +175,7 @@ std::string report_markdown(const ReportOptions& o, const ReportFindings& f,
   describe(md, "Validation (time series)", f.validation);
   figures(md, o, f);
   comparison(md, f);
+  md << method_section(f.methods, f.references);
   if (!notes.empty()) md << "## Discussion\n\n" << notes << (notes.back() == '\n' ? "" : "\n");
   return md.str();
 }

@@ -6,7 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "analysis/convergence.h"
 #include "analysis/paper.h"
+#include "analysis/table.h"
 #include "analysis/validation.h"
 #include "report/options.h"
 #include "store/store.h"
@@ -28,11 +30,25 @@ struct DbSummary {
 };
 DbSummary summarize(Store& store);
 
+// What report.md says about one method search (report/method_section.cpp).
+struct MethodFindings {
+  DbSummary summary;
+  Table top;                       // query_best's ten best candidates
+  std::optional<size_t> best_row;  // the strategy's answer in `all` (strategy_best = 1)
+  Table all;                       // every candidate (query_best, top 0)
+  std::vector<ConvergencePoint> curve;
+};
+// The "Method searches" section; empty when there are none.
+std::string method_section(const std::vector<MethodFindings>& methods,
+                           const std::vector<ConvergenceReference>& references);
+
 // Everything the report found; unset parts were not in the databases.
 struct ReportFindings {
   std::optional<DbSummary> grid, validation;
   std::optional<GridFacts> grid_facts;
   std::vector<ValidationRow> validation_rows;
+  std::vector<MethodFindings> methods;
+  std::vector<ConvergenceReference> references;  // from the grid, for the convergence figure
 };
 
 std::string report_markdown(const ReportOptions& options, const ReportFindings& findings,

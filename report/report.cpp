@@ -11,10 +11,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "analysis/best.h"
 #include "analysis/cells.h"
+#include "analysis/convergence.h"
 #include "analysis/heatmap.h"
 #include "analysis/paper.h"
 #include "common/text.h"
+#include "render/convergence.h"
 #include "render/render.h"
 #include "report/markdown.h"
 #include "sim/world.h"
@@ -27,6 +30,7 @@ namespace fs = std::filesystem;
 // The databases, each opened and recognised before anything is written.
 struct Inputs {
   std::optional<Store> grid, validation;
+  std::vector<Store> methods;      // any number of method searches
   std::optional<Heatmap> heatmap;  // of the grid
 };
 
@@ -60,6 +64,10 @@ Inputs open_inputs(const std::vector<std::string>& paths) {
   for (const std::string& path : paths) {
     Store store = Store::open_existing(path, false);
     const ReportKind kind = detect_kind(store.spec(), path);
+    if (kind == ReportKind::method) {
+      in.methods.push_back(std::move(store));
+      continue;
+    }
     std::optional<Store>& slot = kind == ReportKind::grid ? in.grid : in.validation;
     if (slot) {
       throw std::invalid_argument(
@@ -118,6 +126,30 @@ void write_validation_files(Store& validation, Output& out, ReportFindings& f) {
   write_text_file(out.file("validation.csv"), validation_csv(f.validation_rows));
 }
 
+// Per method search: its best candidates and convergence; one figure with every method's curve
+// and the grid's references.
+void write_method_files(std::vector<Store>& methods, Output& out, ReportFindings& f) {
+  std::vector<ConvergenceLine> lines;
+  for (Store& store : methods) {
+    MethodFindings m;
+    m.summary = summarize(store);
+    m.top = query_best(store, 10);
+    m.all = query_best(store, 0);
+    const auto col = std::find(m.all.columns.begin(), m.all.columns.end(), "strategy_best") -
+                     m.all.columns.begin();
+    for (size_t i = 0; i < m.all.rows.size(); ++i) {
+      if (m.all.rows[i][static_cast<size_t>(col)] == 1) m.best_row = i;
+    }
+    m.curve = convergence_curve(store.convergence_steps());
+    lines.push_back({store.spec().method.value("name", std::string("method")) + " (" +
+                         fs::path(store.path()).filename().string() + ")",
+                     m.curve});
+    f.methods.push_back(std::move(m));
+  }
+  write_convergence_figure(lines, f.references, out.file("convergence.png"));
+  write_convergence_figure(lines, f.references, out.file("convergence.svg"));
+}
+
 // Fig. 2: one run of the snapshot scenario, drawn at the snapshot times.
 void write_snapshots(const ReportOptions& o, Output& out) {
   sim::World world(o.snapshot_scenario, o.snapshot_seed);
@@ -140,6 +172,8 @@ void write_snapshots(const ReportOptions& o, Output& out) {
 }  // namespace
 
 ReportKind detect_kind(const Spec& spec, const std::string& path) {
+  // First: a method search's space may hold controller.vl2 and controller.vr2 too.
+  if (spec.adaptive()) return ReportKind::method;
   if (spec.find_field("controller.vl2") != nullptr &&
       spec.find_field("controller.vr2") != nullptr) {
     return ReportKind::grid;
@@ -182,6 +216,10 @@ std::vector<std::string> write_report(const ReportOptions& o) {
   ReportFindings findings;
   if (in.grid) write_grid_files(*in.grid, *in.heatmap, out, findings);
   if (in.validation) write_validation_files(*in.validation, out, findings);
+  if (!in.methods.empty()) {
+    if (in.heatmap) findings.references = grid_references(*in.heatmap);
+    write_method_files(in.methods, out, findings);
+  }
   if (o.snapshots) write_snapshots(o, out);
   write_text_file(out.file("report.md"), report_markdown(o, findings, notes));
   return out.written;

@@ -17,6 +17,7 @@ namespace swarmgrid {
 enum class ReportKind {
   grid,        // sweeps controller.vl2 and controller.vr2 (the paper's Fig. 1)
   validation,  // stores a time series (series_every > 0) and sweeps no wheel speed
+  method,      // a method search (the spec has a method and a space)
 };
 // Throws std::invalid_argument (one sentence) when the spec is neither.
 ReportKind detect_kind(const Spec& spec, const std::string& path);
