@@ -39,7 +39,7 @@ Plot plot_range(const std::vector<ConvergenceLine>& lines,
     hi = std::max(hi, r.ln_mean_cost);
   }
   const double pad = std::max(0.05 * (hi - lo), 0.05);
-  if (!(x_max > 0)) x_max = 1;
+  x_max = x_max > 0 ? 1.03 * x_max : 1;  // the last point clear of the frame
   return {90, width - 30.0, 50, height - 130.0, x_max, lo - pad, hi + pad};
 }
 
