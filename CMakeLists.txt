@@ -47,6 +47,7 @@ add_subdirectory(render)
 add_subdirectory(report)
 add_subdirectory(coordinator)
 add_subdirectory(worker)
+add_subdirectory(serve)
 add_subdirectory(cli)
 
 if(SWARMGRID_BUILD_TESTS)

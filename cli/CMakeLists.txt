@@ -16,8 +16,9 @@ add_executable(swarmgrid
   scenario_flags.cpp
   render_command.cpp
   report_command.cpp
+  serve_command.cpp
 )
-target_link_libraries(swarmgrid PRIVATE swarmgrid_coordinator swarmgrid_worker swarmgrid_report
+target_link_libraries(swarmgrid PRIVATE swarmgrid_coordinator swarmgrid_worker swarmgrid_serve swarmgrid_report
                                         swarmgrid_render swarmgrid_analysis swarmgrid_store
                                         swarmgrid_spec swarmgrid_proto swarmgrid_sim
                                         swarmgrid_common CLI11::CLI11 nlohmann_json::nlohmann_json)

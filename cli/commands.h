@@ -38,5 +38,6 @@ Command add_worker_command(CLI::App& app);
 Command add_keygen_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
 Command add_report_command(CLI::App& app);
+Command add_serve_command(CLI::App& app);
 
 }  // namespace swarmgrid::cli

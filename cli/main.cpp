@@ -136,6 +136,7 @@ int main(int argc, char** argv) {
       swarmgrid::cli::add_keygen_command(app),
       swarmgrid::cli::add_render_command(app),
       swarmgrid::cli::add_report_command(app),
+      swarmgrid::cli::add_serve_command(app),
   };
   // clang-format on
 

@@ -1,0 +1,81 @@
+#pragma once
+
+// The dashboard's reads of a store beyond what Store offers: bounded, read-only queries, each
+// one statement (or one short read transaction, ReadSnapshot) on the store's connection.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/store.h"
+
+namespace swarmgrid::serve {
+
+// What changed since the last look: the newest result row id, the job count (an extension adds
+// jobs) and the last write time. Every query the dashboard caches is keyed by it.
+struct StoreVersion {
+  int64_t last_result_id = 0;
+  int64_t jobs = 0;
+  double updated_at = 0;
+  std::string results_key() const;  // changes when a result lands or jobs are added
+  std::string any_key() const;      // changes on any write (leases, heartbeats too)
+};
+StoreVersion store_version(Store& store);
+
+// One read transaction around several statements, so that they see the same commits. Keep it
+// short: a reader holds back the WAL checkpoint (never the writer) while it is open.
+class ReadSnapshot {
+ public:
+  explicit ReadSnapshot(Store& store);
+  ~ReadSnapshot();
+  ReadSnapshot(const ReadSnapshot&) = delete;
+  ReadSnapshot& operator=(const ReadSnapshot&) = delete;
+
+ private:
+  Store& store_;
+  bool began_ = false;  // false inside an outer snapshot: that one ends the transaction
+};
+
+struct ProvenanceRow {
+  int64_t id = 0;
+  std::string event;
+  double started_at = 0, ended_at = 0;  // ended_at 0: the run did not end cleanly (or runs)
+  std::string release, compiler, cxx_flags, command_line, host;
+  int sim_version = 0, protocol_version = 0;
+  int64_t pid = 0, jobs_added = 0, requeued = 0;
+};
+std::vector<ProvenanceRow> provenance_rows(Store& store);
+
+struct FailedJob {
+  int64_t id = 0;
+  std::string key, error;
+  int attempts = 0;
+};
+// The first `limit` failed jobs by id (the jobs_state index makes it cheap on any size).
+std::vector<FailedJob> failed_jobs(Store& store, int limit);
+
+// A job's row with its result, when it has one.
+struct JobResultRow {
+  int64_t id = 0;
+  uint64_t seed = 0;
+  JobState state = JobState::pending;
+  int attempts = 0;
+  std::string error, lease_holder;
+  bool has_result = false;
+  double cost = 0, d = 0, u = 0, pc = 0, wall_seconds = 0, committed_at = 0;
+  std::string groups_json, worker, worker_host;
+  int64_t steps = 0;
+};
+// The given jobs (by store id, primary-key lookups), in the order given; unknown ids are left
+// out.
+std::vector<JobResultRow> job_result_rows(Store& store, const std::vector<int64_t>& ids);
+
+struct SeriesPoint {
+  double t = 0, d = 0, u = 0, pc = 0;
+  std::string pc_groups_json;
+};
+// A job's time series in time order (empty when the search stores none or it has no result).
+std::vector<SeriesPoint> job_series(Store& store, int64_t id);
+
+}  // namespace swarmgrid::serve
