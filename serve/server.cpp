@@ -1,5 +1,6 @@
 #include <arpa/inet.h>
 #include <httplib.h>
+#include <netdb.h>
 #include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
@@ -14,6 +15,7 @@
 #include <memory>
 #include <mutex>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include "serve/api.h"
@@ -93,11 +95,50 @@ struct SnapshotCache {
   }
 };
 
-Params params_of(const httplib::Request& req, const std::set<std::string>& ignore = {"token"}) {
-  Params p;
-  for (const auto& [k, v] : req.params) {
-    if (ignore.count(k) == 0) p.emplace(k, v);
+int hex_digit(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+std::string percent_decoded(const std::string& s) {
+  std::string out;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '+') {
+      out += ' ';
+    } else if (s[i] == '%' && i + 2 < s.size() && hex_digit(s[i + 1]) >= 0 &&
+               hex_digit(s[i + 2]) >= 0) {
+      out += static_cast<char>(hex_digit(s[i + 1]) * 16 + hex_digit(s[i + 2]));
+      i += 2;
+    } else {
+      out += s[i];
+    }
   }
+  return out;
+}
+
+// The query of the request target, split at the FIRST '=' of each item: httplib's own parser
+// keeps only the text after the last one, and `fix=groups=3` needs both.
+Params query_of(const httplib::Request& req) {
+  Params p;
+  const auto q = req.target.find('?');
+  if (q == std::string::npos) return p;
+  std::stringstream items(req.target.substr(q + 1));
+  std::string item;
+  while (std::getline(items, item, '&')) {
+    if (item.empty()) continue;
+    const auto eq = item.find('=');
+    p.emplace(percent_decoded(item.substr(0, eq)),
+              eq == std::string::npos ? "" : percent_decoded(item.substr(eq + 1)));
+  }
+  return p;
+}
+
+// The request's parameters without the token (which only authenticates).
+Params params_of(const httplib::Request& req) {
+  Params p = query_of(req);
+  p.erase("token");
   return p;
 }
 
@@ -135,6 +176,28 @@ bool is_loopback_host(const std::string& host) {
   if (host == "localhost" || host == "::1") return true;
   in_addr a{};
   return inet_pton(AF_INET, host.c_str(), &a) == 1 && (ntohl(a.s_addr) >> 24) == 127;
+}
+
+// httplib binds with SO_REUSEPORT, so a second server on a taken port would share it silently.
+// A plain bind first says whether the port is free.
+bool port_taken(const std::string& host, int port) {
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_PASSIVE;
+  addrinfo* found = nullptr;
+  if (getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &found) != 0) return false;
+  bool taken = false;
+  for (addrinfo* a = found; a != nullptr && !taken; a = a->ai_next) {
+    const int fd = ::socket(a->ai_family, a->ai_socktype, a->ai_protocol);
+    if (fd < 0) continue;
+    const int yes = 1;
+    setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);  // TIME_WAIT is not "taken"
+    taken = ::bind(fd, a->ai_addr, a->ai_addrlen) != 0 && errno == EADDRINUSE;
+    ::close(fd);
+  }
+  freeaddrinfo(found);
+  return taken;
 }
 
 }  // namespace
@@ -249,7 +312,10 @@ int serve(const ServeOptions& o) {
       std::string given;
       const std::string auth = req.get_header_value("Authorization");
       if (auth.rfind("Bearer ", 0) == 0) given = auth.substr(7);
-      if (given.empty() && req.has_param("token")) given = req.get_param_value("token");
+      if (given.empty()) {
+        const Params query = query_of(req);
+        if (const auto t = query.find("token"); t != query.end()) given = t->second;
+      }
       if (given.empty() || !equal_constant_time(given, token)) {
         res.set_header("WWW-Authenticate", "Bearer");
         send_error(res, 401,
@@ -310,9 +376,8 @@ int serve(const ServeOptions& o) {
     return *dbs[static_cast<size_t>(i)];
   };
   auto no_params = [](const httplib::Request& req, const std::string& what) {
-    for (const auto& [k, v] : req.params) {
-      if (k != "token")
-        throw ApiError(400, "unknown parameter \"" + k + "\" (" + what + " takes none).");
+    for (const auto& [k, v] : params_of(req)) {
+      throw ApiError(400, "unknown parameter \"" + k + "\" (" + what + " takes none).");
     }
   };
 
@@ -408,9 +473,12 @@ int serve(const ServeOptions& o) {
       }
       size = static_cast<int>(v);
     }
-    std::string key =
-        std::to_string(&db - dbs[0].get()) + "/" + job_key(spec, job) + "/" + std::to_string(size);
-    for (int64_t s : steps) key += "," + std::to_string(s);
+    // The database by its path, the job by its key: both outlive a reopened store.
+    std::string key = db.path + "\n" + job_key(spec, job) + "\n" + std::to_string(size);
+    for (int64_t s : steps) {
+      key += ',';
+      key += std::to_string(s);
+    }
     std::shared_ptr<const std::string> png = snapshots.find(key);
     if (!png) {
       std::lock_guard one_at_a_time(snapshots.simulate);
@@ -429,7 +497,7 @@ int serve(const ServeOptions& o) {
   if (bind.port == 0) {
     port = svr.bind_to_any_port(bind.host);
     bound = port > 0;
-  } else {
+  } else if (!port_taken(bind.host, bind.port)) {
     bound = svr.bind_to_port(bind.host, bind.port);
   }
   if (!bound) {
