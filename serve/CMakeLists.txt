@@ -1,6 +1,5 @@
 # The live dashboard (`swarmgrid serve`): an HTTP server on cpp-httplib, a JSON API over
 # read-only stores, and the page (plain JS and SVG) compiled into the binary.
-find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 set(SERVE_ASSETS index.html app.js style.css favicon.svg)
@@ -15,7 +14,9 @@ add_custom_command(
   COMMENT "Compiling the dashboard's page into the binary"
   VERBATIM)
 
-add_library(swarmgrid_serve STATIC api.cpp reads.cpp server.cpp snapshot.cpp ${SERVE_ASSETS_CPP})
-target_link_libraries(swarmgrid_serve PUBLIC swarmgrid_common PRIVATE PkgConfig::HTTPLIB)
-find_package(SQLite3 REQUIRED)
-target_link_libraries(swarmgrid_serve PRIVATE SQLite::SQLite3)
+add_library(swarmgrid_serve STATIC api.cpp server.cpp snapshot.cpp ${SERVE_ASSETS_CPP})
+target_include_directories(swarmgrid_serve PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarmgrid_serve PRIVATE swarmgrid_render swarmgrid_analysis swarmgrid_store
+                                              swarmgrid_spec swarmgrid_sim swarmgrid_common
+                                              PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
+                                              Threads::Threads)

@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <set>
 
-#include "common/query.h"
-#include "common/render.h"
-#include "serve/reads.h"
+#include "analysis/query.h"
+#include "render/render.h"
+#include "store/serve_reads.h"
 
 namespace swarmgrid::serve {
 namespace {
@@ -381,7 +381,7 @@ json cell_json(Store& store, const Params& params, const Table& cells) {
     if (same) out["stats"] = stats_json(cells, row);
   }
   json jobs = json::array();
-  for (const JobResultRow& r : job_result_rows(store, ids)) {
+  for (const JobAndResult& r : job_result_rows(store, ids)) {
     json j = {{"id", r.id},
               {"seed", r.seed},
               {"state", to_string(r.state)},
@@ -409,7 +409,7 @@ json job_json(Store& store, int64_t id) {
   ReadSnapshot snapshot(store);
   const auto rows = job_result_rows(store, {id});
   if (rows.empty()) throw ApiError(404, "job " + std::to_string(id) + " is not in the file.");
-  const JobResultRow& r = rows[0];
+  const JobAndResult& r = rows[0];
   json out;
   out["id"] = id;
   out["key"] = job_key(spec, job);
@@ -442,7 +442,7 @@ json job_json(Store& store, int64_t id) {
   out["series_every"] = spec.series_every;
   json t = json::array(), d = json::array(), u = json::array(), pc = json::array(),
        pcg = json::array();
-  for (const SeriesPoint& p : job_series(store, id)) {
+  for (const JobSeriesPoint& p : job_series(store, id)) {
     t.push_back(p.t);
     d.push_back(p.d);
     u.push_back(p.u);

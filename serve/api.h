@@ -10,8 +10,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "common/query.h"
-#include "common/store.h"
+#include "analysis/query.h"
+#include "store/store.h"
 
 namespace swarmgrid::serve {
 

@@ -20,9 +20,9 @@
 
 #include "serve/api.h"
 #include "serve/assets.h"
-#include "serve/reads.h"
 #include "serve/serve.h"
 #include "serve/snapshot.h"
+#include "store/serve_reads.h"
 
 namespace swarmgrid::serve {
 namespace {

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "common/decimal.h"
-#include "common/render.h"
+#include "render/render.h"
 #include "serve/api.h"
 #include "sim/world.h"
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "common/spec.h"
+#include "spec/spec.h"
 
 namespace swarmgrid::serve {
 

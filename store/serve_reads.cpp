@@ -1,10 +1,10 @@
-#include "serve/reads.h"
+#include "store/serve_reads.h"
 
 #include <sqlite3.h>
 
 #include <stdexcept>
 
-namespace swarmgrid::serve {
+namespace swarmgrid {
 namespace {
 
 // A prepared statement, finalized (and its implicit read transaction ended) at scope exit.
@@ -134,8 +134,8 @@ std::vector<FailedJob> failed_jobs(Store& store, int limit) {
   return out;
 }
 
-std::vector<JobResultRow> job_result_rows(Store& store, const std::vector<int64_t>& ids) {
-  std::vector<JobResultRow> out;
+std::vector<JobAndResult> job_result_rows(Store& store, const std::vector<int64_t>& ids) {
+  std::vector<JobAndResult> out;
   Stmt q(store.db(),
          "SELECT j.id, j.seed, j.state, j.attempts, j.error, j.lease_holder, r.job_id, r.cost, "
          "r.d, r.u, r.pc, r.wall_seconds, r.committed_at, r.groups_json, r.worker, "
@@ -145,7 +145,7 @@ std::vector<JobResultRow> job_result_rows(Store& store, const std::vector<int64_
     q.reset();
     q.bind(1, id);
     if (!q.step()) continue;
-    JobResultRow row;
+    JobAndResult row;
     row.id = q.i64(0);
     row.seed = static_cast<uint64_t>(q.i64(1));
     row.state = state_of(q.text(2));
@@ -170,12 +170,12 @@ std::vector<JobResultRow> job_result_rows(Store& store, const std::vector<int64_
   return out;
 }
 
-std::vector<SeriesPoint> job_series(Store& store, int64_t id) {
-  std::vector<SeriesPoint> out;
+std::vector<JobSeriesPoint> job_series(Store& store, int64_t id) {
+  std::vector<JobSeriesPoint> out;
   Stmt q(store.db(), "SELECT t, d, u, pc, pc_groups_json FROM series WHERE job_id = ?1 ORDER BY t");
   q.bind(1, id);
   while (q.step()) out.push_back({q.real(0), q.real(1), q.real(2), q.real(3), q.text(4)});
   return out;
 }
 
-}  // namespace swarmgrid::serve
+}  // namespace swarmgrid

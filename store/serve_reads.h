@@ -1,16 +1,16 @@
 #pragma once
 
-// The dashboard's reads of a store beyond what Store offers: bounded, read-only queries, each
-// one statement (or one short read transaction, ReadSnapshot) on the store's connection.
+// The dashboard's reads (`swarmgrid serve`): bounded, read-only queries, each one statement, or
+// several in one short read transaction (ReadSnapshot), on the store's connection.
 
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "common/store.h"
+#include "store/store.h"
 
-namespace swarmgrid::serve {
+namespace swarmgrid {
 
 // What changed since the last look: the newest result row id, the job count (an extension adds
 // jobs) and the last write time. Every query the dashboard caches is keyed by it.
@@ -56,7 +56,7 @@ struct FailedJob {
 std::vector<FailedJob> failed_jobs(Store& store, int limit);
 
 // A job's row with its result, when it has one.
-struct JobResultRow {
+struct JobAndResult {
   int64_t id = 0;
   uint64_t seed = 0;
   JobState state = JobState::pending;
@@ -69,13 +69,13 @@ struct JobResultRow {
 };
 // The given jobs (by store id, primary-key lookups), in the order given; unknown ids are left
 // out.
-std::vector<JobResultRow> job_result_rows(Store& store, const std::vector<int64_t>& ids);
+std::vector<JobAndResult> job_result_rows(Store& store, const std::vector<int64_t>& ids);
 
-struct SeriesPoint {
+struct JobSeriesPoint {
   double t = 0, d = 0, u = 0, pc = 0;
   std::string pc_groups_json;
 };
 // A job's time series in time order (empty when the search stores none or it has no result).
-std::vector<SeriesPoint> job_series(Store& store, int64_t id);
+std::vector<JobSeriesPoint> job_series(Store& store, int64_t id);
 
-}  // namespace swarmgrid::serve
+}  // namespace swarmgrid
