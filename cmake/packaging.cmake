@@ -43,6 +43,6 @@ if(SWARMGRID_DPKG_SHLIBDEPS)
   set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 else()
   set(CPACK_DEBIAN_PACKAGE_DEPENDS
-      "libzmq5, libsqlite3-0, libcairo2, libstdc++6, libgcc-s1, libc6")
+      "libzmq5, libsqlite3-0, libcairo2, libcpp-httplib0.11, libstdc++6, libgcc-s1, libc6")
 endif()
 include(CPack)

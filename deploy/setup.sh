@@ -11,6 +11,8 @@ packages=(
   clang-format clang libclang-rt-14-dev
   dpkg-dev systemd python3 python3-yaml python3-zmq iproute2
   ffmpeg
+  libcpp-httplib-dev            # swarmgrid serve's HTTP server
+  chromium chromium-driver      # the dashboard's browser test (headless, driven by chromedriver)
 )
 
 missing=()
