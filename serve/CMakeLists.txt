@@ -1,7 +1,5 @@
 # The live dashboard (`swarmgrid serve`): an HTTP server on cpp-httplib, a JSON API over
 # read-only stores, and the page (plain JS and SVG) compiled into the binary.
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-
 set(SERVE_ASSETS index.html app.js style.css favicon.svg)
 set(SERVE_ASSETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/serve_assets.cpp)
 list(TRANSFORM SERVE_ASSETS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/assets/ OUTPUT_VARIABLE

@@ -154,7 +154,7 @@ const Job& job_or_404(const Store& store, int64_t id) {
   return store.jobs()[static_cast<size_t>(id)];
 }
 
-json overview_json(Store& store, double now) {
+json overview_json(Store& store, double now, const WorkerTally& tally) {
   ReadSnapshot snapshot(store);
   const SearchInfo info = store.search_info();
   const Counts c = store.counts();
@@ -188,11 +188,12 @@ json overview_json(Store& store, double now) {
   out["eta_seconds"] =
       state == "running" && rate > 0 ? json(static_cast<double>(left) / rate) : json(nullptr);
   json workers = json::array();
-  for (const WorkerRow& w : store.workers()) {
+  for (const WorkerRow& w : worker_rows(store)) {
+    const auto counted = tally.results.find(w.id);
     workers.push_back({{"id", w.id},
                        {"host", w.host},
                        {"threads", w.threads},
-                       {"results", w.results},
+                       {"results", counted == tally.results.end() ? 0 : counted->second},
                        {"sim_version", w.sim_version},
                        {"protocol_version", w.protocol_version},
                        {"first_seen", w.first_seen},

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "analysis/query.h"
+#include "store/serve_reads.h"
 #include "store/store.h"
 
 namespace swarmgrid::serve {
@@ -31,7 +32,8 @@ using Params = std::multimap<std::string, std::string>;
 
 // /api/db/N/overview: the search, its spec and provenance, job counts, rate and ETA, workers,
 // the first failed jobs. `now` is the server's clock (unix seconds).
-nlohmann::json overview_json(Store& store, double now);
+// `tally` holds the results per worker up to now (the server keeps it current).
+nlohmann::json overview_json(Store& store, double now, const WorkerTally& tally);
 // /api/db/N/cells: exactly `swarmgrid query cells --format json` (same code, same bytes).
 std::string cells_json_text(Store& store);
 // /api/db/N/heatmap?x=AXIS&y=AXIS&fix=AXIS=VALUE…: the grid of `swarmgrid heatmap`, every cell

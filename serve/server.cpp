@@ -31,45 +31,79 @@ using nlohmann::json;
 
 constexpr size_t kSnapshotCacheEntries = 48;  // ~100 kB each: a few MB at most
 constexpr int kMaxPanelPx = 600;
+constexpr size_t kMaxCachedQueries = 256;  // distinct heatmap requests kept per database
 
 std::string dump(const json& j) {
   // Worker error texts are stored as given; never let an odd byte turn a page into a 500.
   return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
+// A response body computed from the store, with the version it was computed at and its cost.
+struct Cached {
+  std::string body;
+  std::string version;
+  double computed_at = 0, seconds = 0;
+};
+
+// A cached body is reused while the store has not changed, and also while it is younger than
+// kRecomputeFactor times what it cost: a live search changes every batch, and on a 10^6-job
+// store a heatmap costs seconds, so it is redrawn at most every ~5 × its cost (a fifth of a
+// core) instead of after every batch. Small stores recompute at every change.
+constexpr double kRecomputeFactor = 5;
+
+bool reusable(const Cached& c, const std::string& version, double now) {
+  if (c.version.empty()) return false;
+  return c.version == version || now - c.computed_at < kRecomputeFactor * c.seconds;
+}
+
+template <typename Compute>
+const std::string& cached(Cached& c, const std::string& version, Compute compute) {
+  const double now = unix_now();
+  if (!reusable(c, version, now)) {
+    const auto t0 = std::chrono::steady_clock::now();
+    c.body = compute();
+    c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    c.version = version;
+    c.computed_at = unix_now();
+  }
+  return c.body;
+}
+
 // One served database: its read-only Store (one connection, used by one thread at a time) and
-// what was computed from it at its current version.
+// what was computed from it.
 struct Database {
   std::string path;
   std::mutex mutex;
   std::optional<Store> store;
-  std::string results_key, any_key;               // versions the cached values belong to
-  std::map<std::string, std::string> by_results;  // heatmap and cells bodies, per request
-  std::shared_ptr<const Table> cells;             // query_cells at results_key
-  std::string overview;                           // overview body at any_key
+  StoreVersion version;                    // as last read
+  WorkerTally tally;                       // results per worker, counted as they land
+  std::map<std::string, Cached> by_query;  // heatmap and cells bodies, per request
+  Cached overview;
+  std::shared_ptr<const Table> cells;  // query_cells for the cell view
+  Cached cells_stamp;                  // when `cells` was computed (its body unused)
 };
 
-// Brings the cached state up to the file's current version. Caller holds db.mutex.
+// Reads the file's current version and counts the new results per worker. Caller holds
+// db.mutex.
 void refresh(Database& db) {
-  StoreVersion v = store_version(*db.store);
-  if (v.jobs != static_cast<int64_t>(db.store->jobs().size())) {
+  db.version = store_version(*db.store);
+  if (db.version.jobs != static_cast<int64_t>(db.store->jobs().size())) {
     // The search was extended: its spec and jobs changed; read them again.
     db.store = Store::open_existing(db.path, false);
-    v = store_version(*db.store);
-  }
-  if (v.results_key() != db.results_key) {
-    db.results_key = v.results_key();
-    db.by_results.clear();
+    db.version = store_version(*db.store);
+    db.by_query.clear();
+    db.overview = {};
     db.cells.reset();
+    db.cells_stamp = {};
   }
-  if (v.any_key() != db.any_key) {
-    db.any_key = v.any_key();
-    db.overview.clear();
-  }
+  tally_results_per_worker(*db.store, db.tally);
 }
 
 std::shared_ptr<const Table> cells_of(Database& db) {
-  if (!db.cells) db.cells = std::make_shared<const Table>(query_cells(*db.store));
+  cached(db.cells_stamp, db.version.results_key(), [&] {
+    db.cells = std::make_shared<const Table>(query_cells(*db.store));
+    return std::string("computed");
+  });
   return db.cells;
 }
 
@@ -264,6 +298,7 @@ int serve(const ServeOptions& o) {
     auto db = std::make_unique<Database>();
     db->path = path;
     db->store = Store::open_existing(path, false);  // read-only: SQLITE_OPEN_READONLY
+    refresh(*db);  // the first tally of results per worker reads them all: before serving
     dbs.push_back(std::move(db));
   }
   // Scratch space for the PNGs cairo writes; removed at exit.
@@ -278,7 +313,9 @@ int serve(const ServeOptions& o) {
   httplib::Server svr;
   const int threads = o.threads;
   svr.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
-  svr.set_keep_alive_timeout(2);
+  // One request per connection: httplib gives each open connection a thread, so 50 idle
+  // keep-alive pages would hold 50 threads while new requests queue.
+  svr.set_keep_alive_max_count(1);
   svr.set_read_timeout(5, 0);
   svr.set_write_timeout(5, 0);
   svr.set_payload_max_length(64 * 1024);
@@ -395,17 +432,16 @@ int serve(const ServeOptions& o) {
     no_params(req, "overview");
     std::lock_guard lock(db.mutex);
     refresh(db);
-    if (db.overview.empty()) db.overview = dump(overview_json(*db.store, unix_now()));
-    send_json(res, db.overview);
+    send_json(res, cached(db.overview, db.version.any_key(),
+                          [&] { return dump(overview_json(*db.store, unix_now(), db.tally)); }));
   });
   svr.Get(R"(/api/db/([^/]+)/cells)", [&](const httplib::Request& req, httplib::Response& res) {
     Database& db = database(req.matches[1]);
     no_params(req, "cells");
     std::lock_guard lock(db.mutex);
     refresh(db);
-    std::string& body = db.by_results["cells"];
-    if (body.empty()) body = format_table(*cells_of(db), Format::json);
-    send_json(res, body);
+    send_json(res, cached(db.by_query["cells"], db.version.results_key(),
+                          [&] { return format_table(*cells_of(db), Format::json); }));
   });
   svr.Get(R"(/api/db/([^/]+)/heatmap)", [&](const httplib::Request& req, httplib::Response& res) {
     Database& db = database(req.matches[1]);
@@ -414,13 +450,23 @@ int serve(const ServeOptions& o) {
     for (const auto& [k, v] : params) key += "&" + k + "=" + v;
     std::lock_guard lock(db.mutex);
     refresh(db);
-    auto it = db.by_results.find(key);
-    if (it == db.by_results.end()) {
-      json out = heatmap_json(*db.store, params);
-      out["version"] = db.results_key;
-      it = db.by_results.emplace(key, dump(out)).first;
+    const std::string version = db.version.results_key();
+    // Only valid requests are kept, and at most kMaxCachedQueries of them.
+    auto it = db.by_query.find(key);
+    if (it == db.by_query.end()) {
+      if (db.by_query.size() >= kMaxCachedQueries) db.by_query.clear();
+      it = db.by_query.emplace(key, Cached{}).first;
     }
-    send_json(res, it->second);
+    try {
+      send_json(res, cached(it->second, version, [&] {
+                  json out = heatmap_json(*db.store, params);
+                  out["version"] = version;
+                  return dump(out);
+                }));
+    } catch (...) {
+      if (it->second.version.empty()) db.by_query.erase(it);
+      throw;
+    }
   });
   svr.Get(R"(/api/db/([^/]+)/cell)", [&](const httplib::Request& req, httplib::Response& res) {
     Database& db = database(req.matches[1]);

@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace swarmgrid {
@@ -94,6 +95,36 @@ ReadSnapshot::ReadSnapshot(Store& store) : store_(store) {
 ReadSnapshot::~ReadSnapshot() {
   // A read transaction has nothing to keep: COMMIT only ends it.
   if (began_) sqlite3_exec(store_.db(), "COMMIT", nullptr, nullptr, nullptr);
+}
+
+void tally_results_per_worker(Store& store, WorkerTally& tally) {
+  Stmt q(store.db(), "SELECT worker, COUNT(*), MAX(id) FROM results WHERE id > ?1 GROUP BY worker");
+  q.bind(1, tally.up_to);
+  int64_t up_to = tally.up_to;
+  while (q.step()) {
+    tally.results[q.text(0)] += q.i64(1);
+    up_to = std::max(up_to, q.i64(2));
+  }
+  tally.up_to = up_to;
+}
+
+std::vector<WorkerRow> worker_rows(Store& store) {
+  std::vector<WorkerRow> out;
+  Stmt q(store.db(),
+         "SELECT id, host, threads, sim_version, protocol_version, first_seen, last_seen FROM "
+         "workers ORDER BY last_seen DESC, id");
+  while (q.step()) {
+    WorkerRow w;
+    w.id = q.text(0);
+    w.host = q.text(1);
+    w.threads = static_cast<int>(q.i64(2));
+    w.sim_version = static_cast<int>(q.i64(3));
+    w.protocol_version = static_cast<int>(q.i64(4));
+    w.first_seen = q.real(5);
+    w.last_seen = q.real(6);
+    out.push_back(std::move(w));
+  }
+  return out;
 }
 
 std::vector<ProvenanceRow> provenance_rows(Store& store) {

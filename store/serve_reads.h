@@ -4,6 +4,7 @@
 // several in one short read transaction (ReadSnapshot), on the store's connection.
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,6 +37,16 @@ class ReadSnapshot {
   Store& store_;
   bool began_ = false;  // false inside an outer snapshot: that one ends the transaction
 };
+
+// Results per worker, counted incrementally: each call adds the results committed since the
+// last one (row id > up_to), so a poll costs a range scan of the new rows, not of the table.
+struct WorkerTally {
+  std::map<std::string, int64_t> results;  // by worker id
+  int64_t up_to = 0;                       // the largest result row id counted
+};
+void tally_results_per_worker(Store& store, WorkerTally& tally);
+// The workers table, most recently seen first; `results` left 0 (WorkerTally has them).
+std::vector<WorkerRow> worker_rows(Store& store);
 
 struct ProvenanceRow {
   int64_t id = 0;

@@ -1,7 +1,5 @@
 # `swarmgrid serve`: its JSON API over HTTP (every endpoint, bad requests, path traversal, the
 # token and the bind rule) and the page in a real browser (Debian's headless Chromium).
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_executable(serve_api_test serve_api_test.cpp)
 target_link_libraries(serve_api_test PRIVATE swarmgrid_serve swarmgrid_test_support PkgConfig::HTTPLIB
                                              nlohmann_json::nlohmann_json GTest::gtest_main)
