@@ -556,7 +556,7 @@ $('snapshot-form').addEventListener('submit', (e) => {
   const img = $('snapshot');
   const status = $('snapshot-status');
   status.textContent = 'simulating and drawing…';
-  img.onload = () => { status.textContent = 'job ' + state.job + ' re-simulated (bit-identical to its stored run)'; img.hidden = false; };
+  img.onload = () => { status.textContent = 'job ' + state.job + ', simulated again from its scenario and seed'; img.hidden = false; };
   img.onerror = async () => {
     img.hidden = true;
     const res = await fetch(img.src).catch(() => null);
