@@ -49,11 +49,12 @@ std::vector<Case> cases() {
       {{},
        2,
        "swarmgrid: a command is required: simulate, presets, spec, status, query, heatmap, "
-       "retry, run, coordinator, worker, keygen, render, report (see 'swarmgrid --help')."},
+       "retry, run, coordinator, worker, keygen, render, report, serve (see 'swarmgrid "
+       "--help')."},
       {{"bogus"},
        2,
        "swarmgrid: unknown command \"bogus\"; the commands are simulate, presets, spec, status, "
-       "query, heatmap, retry, run, coordinator, worker, keygen, render, report (see "
+       "query, heatmap, retry, run, coordinator, worker, keygen, render, report, serve (see "
        "'swarmgrid --help')."},
       {{"--bogus"}, 2, "swarmgrid: unknown argument --bogus (see 'swarmgrid --help')."},
       {{"presets", "extra"},
@@ -273,6 +274,23 @@ std::vector<Case> cases() {
       {{"status"}, 2, "swarmgrid: --db is required (see 'swarmgrid status --help')."},
       {{"status", "--db", "missing.db"}, 2, "swarmgrid: missing.db does not exist."},
       {{"status", "--db", "adir"}, 2, "swarmgrid: adir is a directory, not a database file."},
+      // serve: the bind rule, the token, the database.
+      {{"serve", "--db", "notes.txt"},
+       2,
+       "swarmgrid: notes.txt is not a swarmgrid database (it is not an SQLite file)."},
+      {{"serve", "--db", "notes.txt", "--bind", "0.0.0.0:8080"},
+       2,
+       "swarmgrid: refusing to serve 0.0.0.0:8080 without --token: a non-loopback address lets "
+       "anyone who reaches it read the results (give --token SECRET, or --insecure to allow it "
+       "anyway)."},
+      {{"serve", "--db", "notes.txt", "--bind", "1.2.3.4"},
+       2,
+       "swarmgrid: --bind must be HOST:PORT (e.g. 127.0.0.1:8080, [::1]:8080, 0.0.0.0:8080), "
+       "not \"1.2.3.4\"."},
+      {{"serve", "--db", "notes.txt", "--token", "abc"},
+       2,
+       "swarmgrid: --token must be at least 16 characters without spaces (e.g. from 'openssl "
+       "rand -hex 16')."},
       {{"status", "--db", "notes.txt"},
        2,
        "swarmgrid: notes.txt is not a swarmgrid database (it is not an SQLite file)."},
