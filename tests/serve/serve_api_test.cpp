@@ -436,6 +436,32 @@ TEST_F(ServeApi, TheDatabaseIsLeftAsItWas) {
   EXPECT_EQ(test::read_file(db_), before);
 }
 
+TEST_F(ServeApi, AnExtensionWhileServingIsPickedUp) {
+  // A copy of the store, extended by a coordinator run (one more seed) while serve reads it.
+  const std::string copy = dir_->file("extended.db");
+  std::filesystem::copy_file(db_, copy, std::filesystem::copy_options::overwrite_existing);
+  Server s({"--db", copy}, *dir_ / "serve-extend.log");
+  EXPECT_EQ(s.get_json("/api/db/0/overview")["counts"]["total"], kJobs);
+  std::string spec = kSpec;
+  spec.replace(spec.find("\"seeds\": 2"), 10, "\"seeds\": 3");
+  test::write_file(*dir_ / "spec3.json", spec);
+  const Captured run = test::run_captured({"run", "--spec", dir_->file("spec3.json"), "--db", copy,
+                                           "--threads", "2", "--progress", "none"},
+                                          dir_->path());
+  ASSERT_EQ(run.exit_code, 4) << run.err;  // job 35 is still failed: some jobs failed for good
+  const json o = s.get_json("/api/db/0/overview");
+  EXPECT_EQ(o["counts"]["total"], kJobs * 3 / 2);
+  EXPECT_EQ(o["counts"]["done"], kJobs * 3 / 2 - 1);
+  EXPECT_EQ(o["provenance"].size(), 2u);
+  EXPECT_EQ(o["provenance"][1]["event"], "extend");
+  const json h = s.get_json("/api/db/0/heatmap?fix=groups=2");
+  ASSERT_EQ(h["cells"].size(), 9u);
+  for (const json& c : h["cells"]) EXPECT_EQ(c["n"], 3);
+  const json c = s.get_json("/api/db/0/cell?vl2=0&vr2=0&groups=2");
+  EXPECT_EQ(c["jobs"].size(), 3u);
+  EXPECT_EQ(c["stats"]["n"], 3);
+}
+
 TEST_F(ServeApi, TokenIsRequiredOnTheApiWhenGiven) {
   Server s({"--db", db_, "--token", kToken}, *dir_ / "serve-token.log");
   auto none = s.get("/api/dbs");
