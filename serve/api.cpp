@@ -6,7 +6,8 @@
 #include <cstdio>
 #include <set>
 
-#include "analysis/query.h"
+#include "analysis/cells.h"
+#include "analysis/heatmap.h"
 #include "render/render.h"
 #include "store/serve_reads.h"
 

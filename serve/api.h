@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "analysis/query.h"
+#include "analysis/table.h"
 #include "store/serve_reads.h"
 #include "store/store.h"
 

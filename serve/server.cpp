@@ -18,6 +18,9 @@
 #include <sstream>
 #include <thread>
 
+#include "analysis/cells.h"
+#include "common/text.h"
+#include "render/render.h"
 #include "serve/api.h"
 #include "serve/assets.h"
 #include "serve/serve.h"

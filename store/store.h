@@ -342,6 +342,7 @@ class Store {
   std::vector<Job> jobs_;
   std::vector<std::pair<std::string, int64_t>> keys_;  // sorted (key, id)
   friend struct StoreAccess;
+  friend struct DashboardReads;  // store/serve_reads.cpp
   StoreOptions options_;
   bool writable_ = false;
   int64_t run_id_ = 0;
