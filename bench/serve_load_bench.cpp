@@ -7,7 +7,6 @@
 //   build/bench/serve_load_bench [--clients 50] [--interval-ms 2000] [--repeat 3]
 
 #include <fcntl.h>
-#include <httplib.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -29,6 +28,10 @@
 #include "spec/spec.h"
 #include "store/store.h"
 #include "worker/worker.h"
+
+// Last: httplib.h pulls in <resolv.h>, whose `_res` macro breaks Eigen's headers (which
+// the project's headers may include).
+#include <httplib.h>
 
 namespace {
 

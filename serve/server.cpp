@@ -1,5 +1,4 @@
 #include <arpa/inet.h>
-#include <httplib.h>
 #include <netdb.h>
 #include <pthread.h>
 #include <signal.h>
@@ -26,6 +25,10 @@
 #include "serve/serve.h"
 #include "serve/snapshot.h"
 #include "store/serve_reads.h"
+
+// Last: httplib.h pulls in <resolv.h>, whose `_res` macro breaks Eigen's headers (which
+// the project's headers may include).
+#include <httplib.h>
 
 namespace swarmgrid::serve {
 namespace {

@@ -5,7 +5,6 @@
 
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <httplib.h>
 #include <netinet/in.h>
 #include <signal.h>
 #include <sys/socket.h>
@@ -21,6 +20,10 @@
 #include "process.h"
 #include "serve/serve.h"
 #include "sql.h"
+
+// Last: httplib.h pulls in <resolv.h>, whose `_res` macro breaks Eigen's headers (which
+// the project's headers may include).
+#include <httplib.h>
 
 namespace swarmgrid {
 namespace {
