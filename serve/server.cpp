@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "analysis/best.h"
 #include "analysis/cells.h"
 #include "common/text.h"
 #include "render/render.h"
@@ -448,6 +449,19 @@ int serve(const ServeOptions& o) {
     refresh(db);
     send_json(res, cached(db.by_query["cells"], db.version.results_key(),
                           [&] { return format_table(*cells_of(db), Format::json); }));
+  });
+  svr.Get(R"(/api/db/([^/]+)/best)", [&](const httplib::Request& req, httplib::Response& res) {
+    Database& db = database(req.matches[1]);
+    const Params params = params_of(req);
+    int64_t top = 0;
+    for (const auto& [k, v] : params) {
+      if (k != "top") throw ApiError(400, "unknown parameter \"" + k + "\" (best takes top).");
+      top = parse_id(v, "top");
+    }
+    std::lock_guard lock(db.mutex);
+    refresh(db);
+    send_json(res, cached(db.by_query["best?top=" + std::to_string(top)], db.version.results_key(),
+                          [&] { return format_table(query_best(*db.store, top), Format::json); }));
   });
   svr.Get(R"(/api/db/([^/]+)/heatmap)", [&](const httplib::Request& req, httplib::Response& res) {
     Database& db = database(req.matches[1]);

@@ -537,7 +537,8 @@ function lineChart(ts, vs, label, fixed, W) {
   root.append(svg('text', {x: l, y: 12, class: 'chart-title'}, label));
   for (const v of niceTicks(lo, hi, 3)) {
     root.append(svg('line', {x1: l, x2: W - r, y1: Y(v), y2: Y(v), class: 'grid'}));
-    root.append(svg('text', {x: l - 4, y: Y(v) + 3, class: 'tick-label small', 'text-anchor': 'end'}, num(v, 3)));
+    root.append(svg('text', {x: l - 4, y: Y(v) + 3, class: 'tick-label small', 'text-anchor': 'end'},
+      Math.abs(v) < 1e5 ? String(v) : num(v, 3)));
   }
   for (const v of niceTicks(t0, t1, 3)) {
     root.append(svg('text', {x: X(v), y: H - 6, class: 'tick-label small', 'text-anchor': 'middle'}, String(v)));
@@ -590,12 +591,48 @@ async function refreshHeatmap() {
   }
 }
 
+// A method search (a spec with a space and a method): its candidates as `query best` gives
+// them, and the best ln(mean cost) found by each generation.
+async function refreshMethod(o) {
+  const panel = $('method-panel');
+  panel.hidden = !o.spec.method;
+  $('grid-row').hidden = !!o.spec.method;  // a method search has a space, not a grid
+  if (!o.spec.method) return;
+  const rows = await api('/best');
+  $('method-note').textContent = o.spec.method.name + ' · budget ' + o.spec.method.budget.toLocaleString('en-US') +
+    ' simulations · ' + rows.length + ' candidates with results';
+  const space = (o.spec.space || []).map((f) => f.field.replace('controller.', ''));
+  const t = $('candidates');
+  const cols = ['candidate', 'generation', ...space, 'n', 'ln_mean_cost', 'sem_cost'];
+  t.replaceChildren(el('thead', {}, el('tr', {}, ...cols.map((c) => el('th', {class: 'num', text: c.replaceAll('_', ' ')})))));
+  const body = el('tbody');
+  for (const r of rows.slice(0, 50)) {
+    const tr = el('tr', {class: r.strategy_best ? 'selected' : '', 'data-candidate': r.candidate});
+    for (const c of cols) tr.append(el('td', {class: 'num', text: typeof r[c] === 'number' && c !== 'candidate' && c !== 'generation' && c !== 'n' ? num(r[c], 5) : String(r[c] ?? '–')}));
+    body.append(tr);
+  }
+  t.append(body);
+  // Best so far by generation.
+  const byGen = new Map();
+  for (const r of rows) {
+    if (r.generation === null || r.ln_mean_cost === null) continue;
+    byGen.set(r.generation, Math.min(byGen.get(r.generation) ?? Infinity, r.ln_mean_cost));
+  }
+  const gens = [...byGen.keys()].sort((a, b) => a - b);
+  let best = Infinity;
+  const bests = gens.map((g) => (best = Math.min(best, byGen.get(g))));
+  const box = $('convergence');
+  box.replaceChildren();
+  if (gens.length) box.append(lineChart(gens, bests, 'best ln(mean cost) by generation', null, 420));
+}
+
 async function tick() {
   try {
     const o = await api('/overview');
     state.overview = o;
     renderOverview(o);
     setAxes(o);
+    await refreshMethod(o);
     await refreshHeatmap();
   } catch (err) {
     showBanner('Cannot reach the server: ' + err.message);

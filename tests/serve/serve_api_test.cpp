@@ -513,6 +513,37 @@ TEST_F(ServeApi, BindRuleAndBadOptionsAreRefusedWithASentence) {
   refused({"serve", "--db", db_, "--bind", "127.0.0.1:" + std::to_string(port)}, "cannot listen");
 }
 
+TEST(ServeMethod, BestIsExactlyQueryBest) {
+  TempDir dir;
+  test::write_file(dir / "method.json", R"({"name": "serve-method-test",
+    "scenario": {"groups": 2, "robots_per_group": 4, "arena": 100.0, "duration": 60.0},
+    "space": [{"field": "controller.vl2", "min": -1, "max": 1},
+              {"field": "controller.vr2", "min": -1, "max": 1}],
+    "method": {"name": "random", "budget": 30, "seeds_per_candidate": 3, "batch": 5},
+    "seeds": {"first": 1, "count": 100}})");
+  const std::string db = dir.file("method.db");
+  const Captured run = test::run_captured({"run", "--spec", dir.file("method.json"), "--db", db,
+                                           "--threads", "2", "--progress", "none"},
+                                          dir.path());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  Server s({"--db", db}, dir / "serve.log");
+  for (const std::string top : {"0", "3"}) {
+    auto r = s.get("/api/db/0/best" + std::string(top == "0" ? "" : "?top=" + top));
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200);
+    const Captured q = test::run_captured(
+        {"query", "best", "--db", db, "--format", "json", "--top", top}, dir.path());
+    ASSERT_EQ(q.exit_code, 0) << q.err;
+    EXPECT_EQ(r->body, q.out) << top;
+  }
+  EXPECT_EQ(json::parse(s.get("/api/db/0/best")->body).size(), 10u);  // 30 runs, 3 seeds each
+  EXPECT_EQ(s.get_json("/api/db/0/overview")["spec"]["method"]["name"], "random");
+  auto bad = s.get("/api/db/0/best?top=x");
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 400);
+  EXPECT_NE(bad->body.find("top must be a non-negative whole number"), std::string::npos);
+}
+
 TEST(ServeBind, LoopbackIsDefaultAndOtherAddressesNeedATokenOrInsecure) {
   using serve::bind_refusal;
   using serve::parse_bind;
