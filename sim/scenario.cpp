@@ -36,12 +36,14 @@ std::string validate(const Scenario& sc) {
   if (std::fabs(sc.duration / epuck::kControlPeriod - static_cast<double>(sc.steps())) > 1e-6)
     return "duration must be a whole number of 0.1 s control periods, not " + number(sc.duration) +
            ".";
-  if (!std::isfinite(sc.bollard_radius) || sc.bollard_radius <= 0 ||
-      sc.bollard_radius > sc.arena / 4)
+  // The bollards' size and place must fit the arena only when there are bollards: without
+  // them the two values are never read, and a small arena is fine.
+  if (sc.bollards && (!std::isfinite(sc.bollard_radius) || sc.bollard_radius <= 0 ||
+                      sc.bollard_radius > sc.arena / 4))
     return "bollard_radius must be positive and at most a quarter of the arena side, not " +
            number(sc.bollard_radius) + ".";
-  if (!std::isfinite(sc.bollard_circle) || sc.bollard_circle < 0 ||
-      sc.bollard_circle * sc.arena + sc.bollard_radius > sc.arena / 2)
+  if (sc.bollards && (!std::isfinite(sc.bollard_circle) || sc.bollard_circle < 0 ||
+                      sc.bollard_circle * sc.arena + sc.bollard_radius > sc.arena / 2))
     return "bollard_circle must be a fraction of the arena side from 0 to (0.5 - "
            "bollard_radius / arena), so that the bollards lie inside the arena, not " +
            number(sc.bollard_circle) + ".";

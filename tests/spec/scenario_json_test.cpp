@@ -108,5 +108,14 @@ TEST(ScenarioJson, OutOfRangeIsNamed) {
   EXPECT_NE(error_of(R"({"controller": {"vl2": 1.5}})").find("controller.vl2"), std::string::npos);
 }
 
+// The bollards' fit is checked only when there are bollards: a 30 cm arena is a valid arena
+// without them, and with them the sentence names the bollards' circle.
+TEST(ScenarioJson, SmallArenaNeedsNoBollardRoom) {
+  EXPECT_EQ(error_of(R"({"arena": 30})"), "(no error)");
+  EXPECT_EQ(error_of(R"({"arena": 10, "bollards": false})"), "(no error)");
+  EXPECT_NE(error_of(R"({"arena": 30, "bollards": true})").find("bollard_circle must be"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace swarmgrid
