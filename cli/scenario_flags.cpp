@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "spec/json_input.h"
 #include "spec/scenario_json.h"
 
 namespace swarmgrid::cli {
@@ -29,13 +30,13 @@ sim::Scenario read_scenario_file(const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   nlohmann::json json;
+  const JsonInputRules rules{[](const std::string& key) { return "scenario key \"" + key + "\""; }};
   try {
-    json = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    // what() is "[json.exception.parse_error.101] parse error at line 1, column 2: ...".
-    std::string detail = e.what();
-    if (auto pos = detail.find("] "); pos != std::string::npos) detail.erase(0, pos + 2);
-    throw InputError("scenario file " + path + " is not valid JSON (" + detail + ").");
+    json = parse_json_input(text.str(), rules);
+  } catch (const JsonSyntaxError& e) {
+    throw InputError("scenario file " + path + " is not valid JSON (" + e.what() + ").");
+  } catch (const std::invalid_argument& e) {
+    throw InputError("scenario file " + path + ": " + e.what());
   }
   try {
     return scenario_from_json(json);
@@ -101,7 +102,8 @@ sim::Scenario build_scenario(const ScenarioFlags& o) {
   if (o.robots_opt->count() > 0) s.robots_per_group = o.robots_per_group;
   if (o.arena_opt->count() > 0) s.arena = o.arena;
   if (o.duration_opt->count() > 0) s.duration = o.duration;
-  if (o.bollards_opt->count() > 0) s.bollards = o.bollards;
+  if (o.bollards_opt->count() > 0) s.bollards = true;
+  if (o.no_bollards_opt->count() > 0) s.bollards = false;
   if (o.controller_opt->count() > 0) s.controller = parse_controller(o.controller);
   if (o.footprint_opt->count() > 0) s.footprint = o.footprint;
   if (o.motor_noise_opt->count() > 0) s.motor_noise = o.motor_noise;
@@ -126,8 +128,13 @@ void add_scenario_flags(CLI::App* sub, ScenarioFlags& f) {
   f.duration_opt = sub->add_option("--duration", f.duration,
                                    "Simulated seconds, a multiple of 0.1" + dflt(d.duration))
                        ->type_name("S");
-  f.bollards_opt = sub->add_flag("--bollards,!--no-bollards", f.bollards,
-                                 "One fixed bollard per group (--no-bollards: none)");
+  // Two plain flags rather than CLI11's "!--no-bollards", which --help shows as
+  // "--no-bollards{false}".
+  f.bollards_opt = sub->add_flag("--bollards", f.bollards, "One fixed bollard per group");
+  f.no_bollards_opt =
+      sub->add_flag("--no-bollards", f.no_bollards,
+                    "No bollards (the default; overrides a scenario file's \"bollards\": true)")
+          ->excludes(f.bollards_opt);
   f.controller_opt =
       sub->add_option("--controller", f.controller,
                       "Wheel speeds in [-1, 1] for readings 0, 1, 2 (default: the paper's best)")

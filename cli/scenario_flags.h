@@ -20,6 +20,7 @@ struct ScenarioFlags {
   double arena = 0;
   double duration = 0;
   bool bollards = false;
+  bool no_bollards = false;
   std::string controller;
   std::string seed = "1";
   double footprint = 0;
@@ -30,6 +31,7 @@ struct ScenarioFlags {
   CLI::Option* arena_opt = nullptr;
   CLI::Option* duration_opt = nullptr;
   CLI::Option* bollards_opt = nullptr;
+  CLI::Option* no_bollards_opt = nullptr;
   CLI::Option* controller_opt = nullptr;
   CLI::Option* footprint_opt = nullptr;
   CLI::Option* motor_noise_opt = nullptr;

@@ -36,6 +36,10 @@ std::string duration_text(double seconds) {
   return buffer;
 }
 
+std::string count_text(long long n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
 double unix_now() {
   using namespace std::chrono;
   return duration<double>(system_clock::now().time_since_epoch()).count();

@@ -14,6 +14,8 @@ std::string fixed_text(double value, int digits);
 // A duration for people, rounded to whole seconds: "42s", "3m 07s", "2h 05m", "3d 04h";
 // "?" when it is negative or not finite.
 std::string duration_text(double seconds);
+// A count with its noun in the right number: "1 thread", "0 threads", "2 threads".
+std::string count_text(long long n, const char* one, const char* many);
 
 // Seconds since the Unix epoch, with sub-second precision (the store's time unit).
 double unix_now();

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "spec/json_input.h"
 #include "spec/spec.h"
 
 namespace swarmgrid {
@@ -146,13 +147,14 @@ Spec load_spec_file(const std::string& path) {
   std::stringstream buffer;
   buffer << in.rdbuf();
   json j;
+  const JsonInputRules rules{[](const std::string& key) { return "spec key " + key; },
+                             /*exact_numbers=*/true};
   try {
-    j = json::parse(buffer.str());
-  } catch (const json::parse_error& e) {
-    // what() is "[json.exception.parse_error.101] parse error at line 1, column 2: ...".
-    std::string detail = e.what();
-    if (auto pos = detail.find("] "); pos != std::string::npos) detail.erase(0, pos + 2);
-    throw std::invalid_argument("spec file " + path + " is not valid JSON (" + detail + ").");
+    j = parse_json_input(buffer.str(), rules);
+  } catch (const JsonSyntaxError& e) {
+    throw std::invalid_argument("spec file " + path + " is not valid JSON (" + e.what() + ").");
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("spec file " + path + ": " + e.what());
   }
   return parse_spec(j, "spec file " + path);
 }

@@ -54,6 +54,7 @@ std::string join(const std::vector<std::string>& words) {
 std::string describe(const json& value) {
   if (value.is_number() || value.is_boolean()) return value.dump();
   if (value.is_null()) return "null";
+  if (value.is_array() && value.empty()) return "an empty list";
   const std::string type = value.type_name();
   return (type == "array" || type == "object" ? "an " : "a ") + type;
 }

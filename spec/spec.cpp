@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/text.h"
+#include "spec/json_input.h"
 #include "spec/scenario_json.h"
 #include "strategy/strategy.h"
 
@@ -38,6 +40,7 @@ const std::set<std::string> kReservedColumns = {
 std::string describe(const json& value) {
   if (value.is_number() || value.is_boolean() || value.is_string()) return value.dump();
   if (value.is_null()) return "null";
+  if (value.is_array() && value.empty()) return "an empty list";
   const std::string type = value.type_name();
   return (type == "array" || type == "object" ? "an " : "a ") + type;
 }
@@ -306,10 +309,12 @@ Axis parse_zip_axis(const json& a, const std::string& where, const sim::Scenario
     }
     axis.fields.push_back(parse_axis_field(zip[k], w, base, fields, true));
     if (axis.fields.back().values.size() != axis.fields.front().values.size()) {
-      fail("spec key " + w + " has " + std::to_string(axis.fields.back().values.size()) +
-           " values but " + where + ".zip[0] has " +
-           std::to_string(axis.fields.front().values.size()) +
-           "; zipped axes advance together and need the same number of values.");
+      fail(
+          "spec key " + w + " has " +
+          count_text(static_cast<long long>(axis.fields.back().values.size()), "value", "values") +
+          " but " + where + ".zip[0] has " +
+          count_text(static_cast<long long>(axis.fields.front().values.size()), "value", "values") +
+          "; zipped axes advance together and need the same number of values.");
     }
   }
   std::set<std::vector<Value>> seen;

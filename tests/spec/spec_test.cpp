@@ -116,7 +116,7 @@ TEST(Spec, EveryInvalidFieldIsNamed) {
        "spec key axes[0].zip must be a list of at least two axes"},
       {R"({"axes": [{"zip": [{"field": "arena", "values": [100, 120]},
                              {"field": "robots_per_group", "values": [3]}]}]})",
-       "spec key axes[0].zip[1] has 1 values but axes[0].zip[0] has 2"},
+       "spec key axes[0].zip[1] has 1 value but axes[0].zip[0] has 2 values"},
       {R"({"axes": [{"zip": [{"field": "arena", "values": [100, 100]},
                              {"field": "robots_per_group", "values": [3, 3]}]}]})",
        "spec key axes[0].zip lists (100, 3) twice"},

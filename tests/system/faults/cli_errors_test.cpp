@@ -38,6 +38,20 @@ void write_inputs(const TempDir& dir) {
   write_file(dir / "groups-zero.json", R"({"groups": 0})");
   write_file(dir / "arena-text.json", R"({"groups": 3, "arena": "big"})");
   write_file(dir / "scenario-key.json", R"({"colour": "red"})");
+  write_file(dir / "huge-scenario.json", R"({"groups": 3, "arena": 1e400})");
+  write_file(dir / "twice-scenario.json", R"({"groups": 3, "groups": 4})");
+  write_file(dir / "huge-spec.json", R"({"name": "x", "seeds": 1, "axes": [
+    {"field": "controller.vl2", "from": -1, "to": 1e400, "step": 0.5}]})");
+  write_file(dir / "twice-spec.json", R"({"name": "x", "seeds": 1, "axes": [
+    {"field": "groups", "values": [2], "values": [3]}]})");
+  write_file(dir / "long-value.json", R"({"name": "x", "seeds": 1, "axes": [
+    {"field": "controller.vl2", "values": [0.5, 0.12345678901234567890123]}]})");
+  write_file(dir / "long-step.json", R"({"name": "x", "seeds": 1, "axes": [
+    {"field": "controller.vl2", "from": 0, "to": 1, "step": 0.12345678901234567890123}]})");
+  write_file(dir / "empty-values.json", R"({"name": "x", "seeds": 1, "axes": [
+    {"field": "groups", "values": []}]})");
+  write_file(dir / "zip-lengths.json", R"({"name": "x", "seeds": 1, "axes": [{"zip": [
+    {"field": "groups", "values": [2, 3]}, {"field": "arena", "values": [100]}]}]})");
   std::filesystem::create_directory(dir / "adir");
   write_file(dir / "notes.txt", "not a database\n");
 }
@@ -129,6 +143,47 @@ std::vector<Case> cases() {
        "swarmgrid: scenario file scenario-key.json: unknown scenario key \"colour\"; the keys are "
        "groups, robots_per_group, arena, duration, bollards, bollard_radius, bollard_circle, "
        "motor_noise, footprint, controller."},
+
+      // JSON itself: a number beyond a double, a key given twice, a decimal a double rounds.
+      {{"simulate", "--scenario", "huge-scenario.json"},
+       2,
+       "swarmgrid: scenario file huge-scenario.json: scenario key \"arena\" is 1e400, which is "
+       "beyond the range of a number (about ±1.8e308)."},
+      {{"simulate", "--scenario", "twice-scenario.json"},
+       2,
+       "swarmgrid: scenario file twice-scenario.json: scenario key \"groups\" is given twice; "
+       "give each key once."},
+      {{"spec", "show", "huge-spec.json"},
+       2,
+       "swarmgrid: spec file huge-spec.json: spec key axes[0].to is 1e400, which is beyond the "
+       "range of a number (about ±1.8e308)."},
+      {{"run", "--spec", "huge-spec.json", "--db", "x.db"},
+       2,
+       "swarmgrid: spec file huge-spec.json: spec key axes[0].to is 1e400, which is beyond the "
+       "range of a number (about ±1.8e308)."},
+      {{"spec", "show", "twice-spec.json"},
+       2,
+       "swarmgrid: spec file twice-spec.json: spec key axes[0].values is given twice; give each "
+       "key once."},
+      {{"spec", "show", "long-value.json"},
+       2,
+       "swarmgrid: spec file long-value.json: spec key axes[0].values[1] is "
+       "0.12345678901234567890123, which a number cannot hold digit for digit (it would be read "
+       "as 0.12345678901234568); give at most 15 significant digits."},
+      {{"spec", "show", "long-step.json"},
+       2,
+       "swarmgrid: spec file long-step.json: spec key axes[0].step is 0.12345678901234567890123, "
+       "which a number cannot hold digit for digit (it would be read as 0.12345678901234568); "
+       "give at most 15 significant digits."},
+      {{"spec", "show", "empty-values.json"},
+       2,
+       "swarmgrid: spec file empty-values.json: spec key axes[0].values must be a non-empty "
+       "list, not an empty list."},
+      {{"spec", "show", "zip-lengths.json"},
+       2,
+       "swarmgrid: spec file zip-lengths.json: spec key axes[0].zip[1] has 1 value but "
+       "axes[0].zip[0] has 2 values; zipped axes advance together and need the same number of "
+       "values."},
 
       // Specs and presets.
       {{"spec", "show"}, 2, "swarmgrid: spec is required (see 'swarmgrid spec --help')."},
