@@ -383,8 +383,8 @@ void Scheduler::on_ready(const std::string& identity, const proto::Ready& ready)
   // A flood of registrations (many connections, or READY repeated on one) is not a flood of lines.
   if (!again && moved_from.empty()) {
     say_limited("joined",
-                "coordinator: worker " + who + " joined with " + std::to_string(w.threads) +
-                    (w.threads == 1 ? " thread; " : " threads; ") +
+                "coordinator: worker " + who + " joined with " +
+                    count_text(w.threads, "thread", "threads") + "; " +
                     std::to_string(workers_.size()) + " live",
                 20);
   }

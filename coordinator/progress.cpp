@@ -33,14 +33,16 @@ std::string Progress::text(const ProgressState& st) const {
     line << '[' << std::string(static_cast<size_t>(filled), '#')
          << std::string(static_cast<size_t>(kWidth - filled), '.') << "] ";
   }
-  line << st.done << '/' << st.total << " done (" << std::fixed << std::setprecision(1)
-       << 100.0 * fraction << "%), " << st.failed << " failed, " << std::setprecision(1) << r
+  // A failed job is finished but not done: the two are counted apart, and the percentage says
+  // how much is finished either way.
+  line << st.done << " done, " << st.failed << " failed of " << st.total << " (" << std::fixed
+       << std::setprecision(1) << 100.0 * fraction << "% finished), " << std::setprecision(1) << r
        << " jobs/s, ETA "
        << (remaining == 0 ? std::string("0s")
            : r > 0        ? duration_text(static_cast<double>(remaining) / r)
                           : "?")
-       << ", " << st.workers << (st.workers == 1 ? " worker" : " workers") << " (" << st.threads
-       << " threads)";
+       << ", " << count_text(st.workers, "worker", "workers") << " ("
+       << count_text(st.threads, "thread", "threads") << ")";
   return line.str();
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 
-// Progress of a search: done/total, failed, jobs/s over the last kRateWindow, ETA and live
-// workers, as a bar redrawn in place on a terminal or as a log line every few seconds.
+// Progress of a search: done and failed of the total, jobs/s over the last kRateWindow, ETA and
+// live workers, as a bar redrawn in place on a terminal or as a log line every few seconds.
 
 #include <chrono>
 #include <cstdint>

@@ -5,6 +5,7 @@
 #include <tuple>
 #include <vector>
 
+#include "common/text.h"
 #include "sim/epuck.h"
 #include "sim/version.h"
 
@@ -19,7 +20,7 @@ std::string number(double v) {
 }
 
 std::string plural(size_t n, const char* one, const char* many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
+  return count_text(static_cast<long long>(n), one, many);
 }
 
 // `where` is e.g. "RESULT field 'pc'" or "RESULT series row 3 field 'pc'".

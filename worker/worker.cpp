@@ -15,6 +15,7 @@
 #include <thread>
 #include <type_traits>
 
+#include "common/text.h"
 #include "proto/endpoint.h"
 #include "proto/sim_result.h"
 #include "proto/wire.h"
@@ -215,8 +216,8 @@ void Session::handle(const proto::Message& message, int& exit_code) {
   if (const auto* welcome = std::get_if<proto::Welcome>(&message)) {
     if (state_ != State::connected) {
       log_ << "worker: " << name_ << " registered with the coordinator at " << options_.endpoint
-           << " (search " << welcome->search << ", " << threads_
-           << (threads_ == 1 ? " thread)" : " threads)") << std::endl;
+           << " (search " << welcome->search << ", " << count_text(threads_, "thread", "threads")
+           << ")" << std::endl;
     }
     state_ = State::connected;
     interval_ms_ = welcome->heartbeat_ms;
