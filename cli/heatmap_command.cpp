@@ -1,6 +1,9 @@
 // `swarmgrid heatmap --db FILE [--out FILE.png|FILE.svg]`: the paper's Fig. 1, ln(mean cost) over
 // two axes, as a PNG (cairo) or on the terminal.
 
+#include <unistd.h>
+
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -35,7 +38,11 @@ int run_heatmap(const HeatmapOptions& o) {
   Store store = Store::open_existing(o.db, false);
   const Heatmap h = build_heatmap(store, o.x, o.y, fixed);
   if (o.out.empty()) {
-    std::cout << heatmap_ansi(h);
+    // Colour only for a person at a terminal who has not asked for none (https://no-color.org).
+    const char* no_color = std::getenv("NO_COLOR");
+    const bool colour =
+        ::isatty(STDOUT_FILENO) == 1 && (no_color == nullptr || no_color[0] == '\0');
+    std::cout << heatmap_ansi(h, colour);
   } else {
     write_heatmap_figure(h, o.out, o.width, o.height);
     std::cout << "wrote " << o.out << " (" << o.width << "x" << o.height << ")\n";
@@ -49,6 +56,12 @@ Command add_heatmap_command(CLI::App& app) {
   auto o = std::make_shared<HeatmapOptions>();
   CLI::App* sub = app.add_subcommand(
       "heatmap", "Draw ln(mean cost) over two axes (the paper's Fig. 1), best cell marked.");
+  sub->footer(
+      "On a terminal the cells are coloured (unless NO_COLOR is set); into a pipe or file each "
+      "cell is a digit 0-9 for its tenth of the range. Examples:\n"
+      "  swarmgrid heatmap --db demo.db\n"
+      "  swarmgrid heatmap --db demo.db --out fig1.png\n"
+      "  swarmgrid heatmap --db grid.db --x vl2 --y vr2 --fix groups=3 --out g3.svg");
   sub->add_option("--db", o->db, "The search's SQLite file")->required()->type_name("FILE");
   sub->add_option("--out", o->out,
                   "Write a PNG or SVG (by extension); without it, draw on the terminal")

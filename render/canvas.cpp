@@ -2,28 +2,60 @@
 
 #include <cairo-svg.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 #include "render/render.h"
 
 namespace swarmgrid {
 
+namespace {
+
+cairo_status_t write_to_file(void* file, const unsigned char* data, unsigned int length) {
+  return std::fwrite(data, 1, length, static_cast<std::FILE*>(file)) == length
+             ? CAIRO_STATUS_SUCCESS
+             : CAIRO_STATUS_WRITE_ERROR;
+}
+
+// The file, opened for writing after its folder is made; throws with the OS's reason.
+std::FILE* open_output(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  if (ec) {
+    throw std::invalid_argument("cannot write " + path + ": cannot create the folder " +
+                                parent.string() + ": " + ec.message() + ".");
+  }
+  std::FILE* file = std::fopen(path.c_str(), "wb");
+  if (file == nullptr) {
+    throw std::invalid_argument("cannot write " + path + ": " + std::strerror(errno) + ".");
+  }
+  return file;
+}
+
+}  // namespace
+
 Canvas::Canvas(const std::string& path, int width, int height) : path_(path) {
   const std::string ext = file_extension(path);
-  if (ext == ".svg") {
-    svg_ = true;
-    surface_ = cairo_svg_surface_create(path.c_str(), width, height);
-  } else if (ext == ".png") {
-    surface_ = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
-  } else {
+  if (ext != ".svg" && ext != ".png") {
     throw std::invalid_argument("cannot write " + path +
                                 ": the file name must end in .png or .svg.");
+  }
+  file_ = open_output(path);
+  if (ext == ".svg") {
+    svg_ = true;
+    surface_ = cairo_svg_surface_create_for_stream(write_to_file, file_, width, height);
+  } else {
+    surface_ = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
   }
   if (cairo_surface_status(surface_) != CAIRO_STATUS_SUCCESS) {
     const std::string why = cairo_status_to_string(cairo_surface_status(surface_));
     cairo_surface_destroy(surface_);
+    std::fclose(file_);
     throw std::invalid_argument("cannot write " + path + ": " + why + ".");
   }
   cr_ = cairo_create(surface_);
@@ -35,6 +67,11 @@ Canvas::Canvas(const std::string& path, int width, int height) : path_(path) {
 Canvas::~Canvas() {
   if (cr_ != nullptr) cairo_destroy(cr_);
   if (surface_ != nullptr) cairo_surface_destroy(surface_);
+  if (file_ != nullptr) {
+    // finish() was never reached: a half-drawn figure is not left behind.
+    std::fclose(file_);
+    std::remove(path_.c_str());
+  }
 }
 
 void Canvas::finish() {
@@ -46,7 +83,12 @@ void Canvas::finish() {
     status = cairo_surface_status(surface_);
   } else {
     cairo_surface_flush(surface_);
-    status = cairo_surface_write_to_png(surface_, path_.c_str());
+    status = cairo_surface_write_to_png_stream(surface_, write_to_file, file_);
+  }
+  const bool closed = std::fclose(file_) == 0;
+  file_ = nullptr;
+  if (status == CAIRO_STATUS_WRITE_ERROR || !closed) {
+    throw std::invalid_argument("cannot write " + path_ + ": " + std::strerror(errno) + ".");
   }
   if (status != CAIRO_STATUS_SUCCESS) {
     throw std::invalid_argument("cannot write " + path_ + ": " + cairo_status_to_string(status) +

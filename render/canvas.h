@@ -5,14 +5,17 @@
 
 #include <cairo.h>
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
 namespace swarmgrid {
 
 // One drawing target: an image surface written as PNG by finish(), or an SVG file surface,
-// picked by the file's extension. Starts white, with the figures' font selected. Throws
-// std::invalid_argument (one sentence) for another extension or a file that cannot be written.
+// picked by the file's extension. Starts white, with the figures' font selected. A missing
+// folder on the path is created, as `render --frames` and `report --out` do. Throws
+// std::invalid_argument (one sentence, with the OS's reason) for another extension or a file
+// that cannot be written.
 class Canvas {
  public:
   Canvas(const std::string& path, int width, int height);
@@ -26,6 +29,7 @@ class Canvas {
  private:
   std::string path_;
   bool svg_ = false;
+  std::FILE* file_ = nullptr;  // opened here so that a failure has the OS's reason
   cairo_surface_t* surface_ = nullptr;
   cairo_t* cr_ = nullptr;
 };

@@ -82,17 +82,25 @@ void draw_cells(cairo_t* cr, const Heatmap& h, const GridBox& b, double lo, doub
   cairo_stroke(cr);
 }
 
-// The diagonal x = y (the paper's cut-off vl2 = vr2): dashed, white over black.
-void draw_diagonal(cairo_t* cr, const Heatmap& h, const GridBox& b) {
+// The points (x, y) in cell units where x = y inside both axes' ranges, in increasing order.
+std::vector<std::pair<double, double>> diagonal_cells(const Heatmap& h) {
   std::vector<double> vs;
   for (const Value& v : h.x_values) vs.push_back(v.to_double());
   for (const Value& v : h.y_values) vs.push_back(v.to_double());
   std::sort(vs.begin(), vs.end());
-  std::vector<std::pair<double, double>> pts;
+  std::vector<std::pair<double, double>> cells;
   for (double v : vs) {
     const auto fx = cell_position(h.x_values, v), fy = cell_position(h.y_values, v);
-    if (fx && fy) pts.emplace_back(b.px(*fx), b.py(*fy));
+    if (fx && fy) cells.emplace_back(*fx, *fy);
   }
+  return cells;
+}
+
+// The diagonal x = y (the paper's cut-off vl2 = vr2): dashed, white over black, when the axes'
+// ranges overlap enough for a line.
+void draw_diagonal(cairo_t* cr, const Heatmap& h, const GridBox& b) {
+  std::vector<std::pair<double, double>> pts;
+  for (const auto& [fx, fy] : diagonal_cells(h)) pts.emplace_back(b.px(fx), b.py(fy));
   if (h.x_values == h.y_values && pts.size() >= 2) {
     // Same values on both axes: run the line corner to corner.
     pts.front() = {b.x0, b.y0 + b.ph};
@@ -183,9 +191,13 @@ void draw_colour_bar(cairo_t* cr, const GridBox& b, double lo, double hi) {
   rotated_text(cr, "ln(mean cost)", bx + bw + 62, by + bh / 2, kPi / 2, 15);
 }
 
-// "best (ring): vl2 = −0.7, vr2 = −1, ln(mean cost) = 24.240; dashed: vl2 = vr2".
-std::string caption(const Heatmap& h) {
-  std::string text = "dashed: " + h.x_label + " = " + h.y_label;
+}  // namespace
+
+// "best (ring): vl2 = −0.7, vr2 = −1, ln(mean cost) = 24.240; dashed: vl2 = vr2"; the dashed
+// line is named only when it is drawn.
+std::string heatmap_caption(const Heatmap& h) {
+  const bool diagonal = diagonal_cells(h).size() >= 2;
+  std::string text = diagonal ? "dashed: " + h.x_label + " = " + h.y_label : "";
   if (h.best_x < 0) return text;
   const auto& best = h.ln_cost[static_cast<size_t>(h.best_y)][static_cast<size_t>(h.best_x)];
   if (!best) return text;
@@ -193,10 +205,8 @@ std::string caption(const Heatmap& h) {
   std::snprintf(buf, sizeof buf, "%.3f", *best);
   return "best (ring): " + h.x_label + " = " + h.x_values[static_cast<size_t>(h.best_x)].str() +
          ", " + h.y_label + " = " + h.y_values[static_cast<size_t>(h.best_y)].str() +
-         ", ln(mean cost) = " + buf + "; " + text;
+         ", ln(mean cost) = " + buf + (text.empty() ? "" : "; " + text);
 }
-
-}  // namespace
 
 void write_heatmap_figure(const Heatmap& h, const std::string& path, int width, int height) {
   if (h.x_values.empty() || h.y_values.empty()) {
@@ -212,7 +222,7 @@ void write_heatmap_figure(const Heatmap& h, const std::string& path, int width, 
   draw_axes(cr, h, box);
   text_at(cr, h.title, width / 2.0, 22, 0.5, 0.0, 16);
   draw_colour_bar(cr, box, lo, hi);
-  text_at(cr, caption(h), box.x0 + box.pw / 2, box.y0 + box.ph + 62, 0.5, 0.0, 12);
+  text_at(cr, heatmap_caption(h), box.x0 + box.pw / 2, box.y0 + box.ph + 62, 0.5, 0.0, 12);
   canvas.finish();
 }
 

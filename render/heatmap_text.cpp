@@ -1,5 +1,6 @@
-// The heatmap of ln(mean cost) as text for a terminal: ANSI 256-colour cells in viridis, the
-// best cell starred, axis labels and a legend.
+// The heatmap of ln(mean cost) as text: on a terminal ANSI 256-colour cells in viridis, else
+// (a pipe, a file, NO_COLOR) a digit 0-9 per cell for its tenth of the range; the best cell
+// starred, axis labels and a legend.
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +13,7 @@
 
 namespace swarmgrid {
 
-std::string heatmap_ansi(const Heatmap& h) {
+std::string heatmap_ansi(const Heatmap& h, bool colour_cells) {
   const size_t nx = h.x_values.size(), ny = h.y_values.size();
   const auto [lo, hi] = ln_cost_range(h);
   // 256-colour cube index of a viridis colour.
@@ -20,6 +21,10 @@ std::string heatmap_ansi(const Heatmap& h) {
     const Rgb c = viridis(t);
     auto q = [](double v) { return static_cast<int>(std::lround(v * 5)); };
     return 16 + 36 * q(c.r) + 6 * q(c.g) + q(c.b);
+  };
+  // Without colour a cell shows which tenth of [lo, hi] its value falls in.
+  auto digit = [](double t) {
+    return static_cast<char>('0' + std::clamp(static_cast<int>(t * 10), 0, 9));
   };
   size_t label_w = 0;
   for (const Value& v : h.y_values) label_w = std::max(label_w, v.str().size());
@@ -35,7 +40,11 @@ std::string heatmap_ansi(const Heatmap& h) {
     for (size_t ix = 0; ix < nx; ++ix) {
       const auto& v = h.ln_cost[r][ix];
       const bool best = static_cast<int>(ix) == h.best_x && static_cast<int>(r) == h.best_y;
-      if (v) {
+      if (v && !colour_cells) {
+        std::string cellstr(cw, ' ');
+        cellstr[cw / 2] = best ? '*' : digit((*v - lo) / (hi - lo));
+        out << cellstr;
+      } else if (v) {
         out << "\x1b[48;5;" << colour((*v - lo) / (hi - lo)) << "m";
         out << (best ? "\x1b[38;5;196m" : "");
         std::string cellstr(cw, ' ');
@@ -64,8 +73,13 @@ std::string heatmap_ansi(const Heatmap& h) {
   out << "ln(mean cost): ";
   std::snprintf(buf, sizeof buf, "%.3f ", lo);
   out << buf;
-  for (int i = 0; i < 10; ++i) out << "\x1b[48;5;" << colour(i / 9.0) << "m  ";
-  std::snprintf(buf, sizeof buf, "\x1b[0m %.3f", hi);
+  if (colour_cells) {
+    for (int i = 0; i < 10; ++i) out << "\x1b[48;5;" << colour(i / 9.0) << "m  ";
+    out << "\x1b[0m";
+  } else {
+    out << "0123456789";
+  }
+  std::snprintf(buf, sizeof buf, " %.3f", hi);
   out << buf << "   (. = no result)\n";
   if (h.best_x >= 0) {
     const auto& v = h.ln_cost[static_cast<size_t>(h.best_y)][static_cast<size_t>(h.best_x)];

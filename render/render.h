@@ -63,14 +63,19 @@ void write_arena_panels(const std::vector<ArenaFrame>& frames, const std::string
 // diagonal x = y when both axes share a range), as PNG or SVG by extension.
 void write_heatmap_figure(const Heatmap& heatmap, const std::string& path, int width = 900,
                           int height = 760);
+// The figure's caption: the best cell, and "dashed: x = y" when the figure draws the diagonal
+// (the two axes' ranges overlap).
+std::string heatmap_caption(const Heatmap& heatmap);
 
 // Mean ± std over trials of pc(t) (`pc`) or u(t) for every configuration of a validation
 // search: one panel per (groups, bollards), one line per robots-per-group value.
 void write_validation_figure(const std::vector<ValidationRow>& rows, bool pc,
                              const std::string& path);
 
-// A coloured (ANSI 256-colour) terminal rendering of the heatmap with a legend.
-std::string heatmap_ansi(const Heatmap& heatmap);
+// A text rendering of the heatmap with a legend: ANSI 256-colour cells with `colour`, else a
+// digit per cell (0 for the lowest tenth of the range to 9 for the highest), for pipes, files
+// and NO_COLOR.
+std::string heatmap_ansi(const Heatmap& heatmap, bool colour);
 
 enum class Format { table, csv, json };
 // "table", "csv", "json"; throws std::invalid_argument otherwise.

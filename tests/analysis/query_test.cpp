@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <string>
 
@@ -137,7 +138,10 @@ TEST(Heatmap, GridBestCellAndErrors) {
   EXPECT_EQ(t.best_x, h.best_y);
   EXPECT_THROW(build_heatmap(f.store, "groups", "vl2", {}), std::invalid_argument);
   EXPECT_THROW(build_heatmap(f.store, "vl2", "vl2", {}), std::invalid_argument);
-  EXPECT_NE(heatmap_ansi(h).find("\x1b[48;5;"), std::string::npos);
+  EXPECT_NE(heatmap_ansi(h, true).find("\x1b[48;5;"), std::string::npos);
+  EXPECT_EQ(heatmap_ansi(h, false).find('\x1b'), std::string::npos);
+  EXPECT_NE(heatmap_caption(h).find("; dashed: vl2 = vr2"), std::string::npos)
+      << heatmap_caption(h);
 }
 
 TEST(Heatmap, ThirdAxisMustBePinned) {
@@ -149,6 +153,8 @@ TEST(Heatmap, ThirdAxisMustBePinned) {
   const Heatmap h = build_heatmap(store, "robots_per_group", "bollards", {});
   EXPECT_EQ(h.x_values.size(), 3u);
   EXPECT_EQ(h.y_values.size(), 2u);
+  // 3..9 robots against bollards 0/1: no diagonal is drawn, so the caption names none.
+  EXPECT_EQ(heatmap_caption(h).find("dashed"), std::string::npos) << heatmap_caption(h);
   EXPECT_THROW(build_heatmap(store, "robots_per_group", "arena", {}), std::invalid_argument);
 
   Store v =
@@ -193,7 +199,17 @@ TEST(Heatmap, WritesAPngOfTheExpectedSize) {
   }
   EXPECT_GT(colours.size(), 20u);
   cairo_surface_destroy(s);
-  EXPECT_THROW(write_heatmap_figure(h, f.dir.file("no/such/dir.png")), std::invalid_argument);
+  // A missing folder is made; a path through a file is refused with the OS's reason, and a
+  // failed figure leaves nothing behind.
+  write_heatmap_figure(h, f.dir.file("new/dir/fig.png"));
+  EXPECT_TRUE(std::filesystem::exists(f.dir.file("new/dir/fig.png")));
+  std::ofstream(f.dir.file("plain")) << "x";
+  try {
+    write_heatmap_figure(h, f.dir.file("plain/fig.svg"));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(": Not a directory."), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

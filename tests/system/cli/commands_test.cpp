@@ -4,6 +4,7 @@
 #include <cairo.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -121,9 +122,21 @@ TEST_F(Commands, StatusQueryHeatmapRetry) {
   EXPECT_EQ(cairo_image_surface_get_width(s), 900);
   EXPECT_EQ(cairo_image_surface_get_height(s), 760);
   cairo_surface_destroy(s);
+  // Into a pipe: digits, never colour codes.
   o = run({"heatmap", "--db", db});
   ASSERT_EQ(o.exit_code, 0) << o.err;
-  EXPECT_NE(o.out.find("\x1b[48;5;"), std::string::npos);
+  EXPECT_EQ(o.out.find('\x1b'), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("ln(mean cost): "), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("0123456789"), std::string::npos) << o.out;
+  // A missing folder is made, as `render` does; a path through a file says the OS's reason.
+  o = run({"heatmap", "--db", db, "--out", dir.file("new/dir/fig.png")});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("new/dir/fig.png")));
+  std::ofstream(dir.file("plain")) << "x";
+  o = run({"heatmap", "--db", db, "--out", dir.file("plain/fig.png")});
+  EXPECT_EQ(o.exit_code, 2) << o.err;
+  EXPECT_EQ(o.err, "swarmgrid: cannot write " + dir.file("plain/fig.png") +
+                       ": cannot create the folder " + dir.file("plain") + ": Not a directory.\n");
   expect_refusal(run({"heatmap", "--db", db, "--x", "groups"}), "has no axis \"groups\"");
   expect_refusal(run({"heatmap", "--db", db, "--fix", "vl2"}), "--fix must be AXIS=VALUE");
 
