@@ -76,7 +76,10 @@ Command add_coordinator_command(CLI::App& app) {
       "Start workers with `swarmgrid worker --connect ENDPOINT`. Restarting the coordinator on "
       "the same --db resumes the search; a spec that only adds axis values or seeds extends it. "
       "Exit status: 0 all jobs done, 2 bad input, 4 some jobs failed for good, 130 stopped by "
-      "a signal (resumable).");
+      "a signal (resumable). Examples:\n"
+      "  swarmgrid coordinator --preset demo --db demo.db --bind ipc:///tmp/demo.sock\n"
+      "  swarmgrid coordinator --spec my.json --db my.db --bind tcp://*:5555 --curve-secret "
+      "keys/coordinator.key_secret --allow worker-keys/");
   add_search_flags(sub, f->search);
   sub->add_option("--bind", f->options.bind,
                   "Endpoint workers connect to: tcp://HOST:PORT (HOST an address, localhost, "

@@ -26,10 +26,15 @@ struct QueryOptions {
 Command add_query_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("query", "Query a search's results.");
   sub->require_subcommand(1);
+  sub->footer(
+      "The columns are documented in docs/schema.md. Examples:\n"
+      "  swarmgrid query cells --db demo.db\n"
+      "  swarmgrid query cells --db demo.db --format csv > cells.csv\n"
+      "  swarmgrid query jobs --db demo.db --all --format json");
   auto cells = std::make_shared<QueryOptions>();
   auto jobs = std::make_shared<QueryOptions>();
   cells->format = "table";
-  jobs->format = "csv";
+  jobs->format = "table";  // every query prints a table unless asked for csv or json
   CLI::App* c = sub->add_subcommand(
       "cells",
       "One row per parameter cell: axis columns, n, mean_cost, std_cost (sample), "
@@ -39,7 +44,7 @@ Command add_query_command(CLI::App& app) {
   CLI::App* j = sub->add_subcommand(
       "jobs", "One row per job with a result: axis columns, seed and every metric.");
   j->add_option("--db", jobs->db, "The search's SQLite file")->required()->type_name("FILE");
-  j->add_option("--format", jobs->format, "csv (default), json or table")->type_name("FORMAT");
+  j->add_option("--format", jobs->format, "table (default), csv or json")->type_name("FORMAT");
   j->add_flag("--all", jobs->all, "Include jobs without a result (pending, running, failed)");
   auto best = std::make_shared<QueryOptions>();
   best->format = "table";

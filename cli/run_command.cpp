@@ -77,7 +77,10 @@ Command add_run_command(CLI::App& app) {
       "run", "Run a whole search on this machine: a coordinator and a local worker.");
   sub->footer(
       "Interrupt it (Ctrl-C) and run the same command again to resume. Exit status: 0 all "
-      "jobs done, 2 bad input, 4 some jobs failed for good, 130 interrupted (resumable).");
+      "jobs done, 2 bad input, 4 some jobs failed for good, 130 interrupted (resumable). "
+      "Examples:\n"
+      "  swarmgrid run --preset demo --db demo.db\n"
+      "  swarmgrid run --spec my-search.json --db my.db --threads 4");
   add_search_flags(sub, f->search);
   sub->add_option("--threads", f->threads, "Simulation threads (default: every core)")
       ->type_name("N");

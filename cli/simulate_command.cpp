@@ -108,7 +108,11 @@ Command add_simulate_command(CLI::App& app) {
       "simulate", "Run one simulation (scenario, seed) and print its metrics as one JSON object.");
   sub->footer(
       "Defaults are the paper's scenario and best controller (see --print-scenario); flags "
-      "override the scenario file's keys, documented in docs/scenario.md.");
+      "override the scenario file's keys, documented in docs/scenario.md. Examples:\n"
+      "  swarmgrid simulate --seed 7\n"
+      "  swarmgrid simulate --groups 5 --robots-per-group 10 --arena 200 --bollards "
+      "--duration 600\n"
+      "  swarmgrid simulate --scenario my.json --series out.csv --every 10");
   add_scenario_flags(sub, o->scenario);
   o->series_opt = sub->add_option("--series", o->series_file,
                                   "Write a CSV time series t,d,u,pc,pc_g0,... (needs --every)")

@@ -24,16 +24,17 @@ int run_status(const std::string& path) {
                   c.total ? 100.0 * static_cast<double>(n) / static_cast<double>(c.total) : 0.0);
     return std::string(buf);
   };
-  std::cout << "search:   " << info.name << " (" << c.total << " jobs, sim_version "
-            << info.sim_version << ", created " << utc_text(info.created_at) << ")\n";
+  std::cout << "search:   " << info.name << " (" << count_text(c.total, "job", "jobs")
+            << ", sim_version " << info.sim_version << ", created " << utc_text(info.created_at)
+            << ")\n";
   std::cout << "jobs:     " << c.done << " done (" << pct(c.done) << "), " << c.failed
             << " failed, " << c.leased << " running, " << c.pending << " pending\n";
   const int64_t left = c.pending + c.leased;
   if (left == 0) {
     std::cout << "progress: finished"
               << (info.finished_at > 0 ? " at " + utc_text(info.finished_at) : "")
-              << (c.failed ? "; " + std::to_string(c.failed) +
-                                 " failed jobs ('swarmgrid retry --db " + path + "' requeues them)"
+              << (c.failed ? "; " + count_text(c.failed, "failed job", "failed jobs") +
+                                 " ('swarmgrid retry --db " + path + "' requeues them)"
                            : "")
               << "\n";
   } else {
@@ -41,14 +42,15 @@ int run_status(const std::string& path) {
     const double idle = now - info.updated_at;
     if (idle > 60) {
       std::cout << "progress: no activity for " << duration_text(idle)
-                << " (no coordinator running?); " << left << " jobs left\n";
+                << " (no coordinator running?); " << count_text(left, "job", "jobs") << " left\n";
     } else if (rate > 0) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.2f", rate);
       std::cout << "progress: " << buf << " jobs/s over the last minutes, ETA "
                 << duration_text(static_cast<double>(left) / rate) << "\n";
     } else {
-      std::cout << "progress: running, no rate yet; " << left << " jobs left\n";
+      std::cout << "progress: running, no rate yet; " << count_text(left, "job", "jobs")
+                << " left\n";
     }
   }
   const auto workers = store.workers();
@@ -57,9 +59,10 @@ int run_status(const std::string& path) {
   } else {
     std::cout << "workers (last seen):\n";
     for (const WorkerRow& w : workers) {
-      std::cout << "  " << w.id << "  host " << w.host << ", " << w.threads << " threads, "
-                << w.results << " results, last seen " << duration_text(now - w.last_seen)
-                << " ago\n";
+      std::cout << "  " << w.id << "  host " << w.host << ", "
+                << count_text(w.threads, "thread", "threads") << ", "
+                << count_text(w.results, "result", "results") << ", last seen "
+                << duration_text(now - w.last_seen) << " ago\n";
     }
   }
   return 0;
@@ -71,6 +74,9 @@ Command add_status_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "status", "Show a search's progress: done/failed/pending, ETA, workers last seen.");
   auto db = std::make_shared<std::string>();
+  sub->footer(
+      "Reads the file only; safe while a coordinator runs. Example:\n"
+      "  swarmgrid status --db demo.db");
   sub->add_option("--db", *db, "The search's SQLite file")->required()->type_name("FILE");
   return Command{sub, [db] { return run_status(*db); }};
 }

@@ -73,7 +73,10 @@ Command add_worker_command(CLI::App& app) {
       "reconnects with backoff (1 s to 32 s) and gives up after --patience. SIGTERM: finish "
       "the running jobs, report them, exit (a second SIGTERM hands them back at once). Exit "
       "status: 0 search finished or stopped, 2 bad input, 3 no coordinator within --patience, "
-      "4 refused by the coordinator.");
+      "4 refused by the coordinator. Examples:\n"
+      "  swarmgrid worker --connect ipc:///tmp/demo.sock\n"
+      "  swarmgrid worker --connect tcp://head:5555 --threads 8 --curve-secret "
+      "keys/node1.key_secret --coordinator-key keys/coordinator.key");
   sub->add_option("--connect", f->options.endpoint,
                   "The coordinator's endpoint, e.g. tcp://HOST:5555 or ipc://PATH")
       ->type_name("ENDPOINT")

@@ -239,6 +239,29 @@ TEST_F(Cli, BadInputIsOneSentenceAndExitTwo) {
   expect_refused({"simulate", "--scenario", (dir_ / "missing.json").string()}, "cannot read");
 }
 
+// The commands a new user reaches for first show how they are called; no CLI11 artefact is
+// printed; every query prints the same format by default.
+TEST_F(Cli, HelpShowsExamples) {
+  for (const std::string command :
+       {"simulate", "run", "coordinator", "worker", "heatmap", "query", "status"}) {
+    const Outcome o = run({command, "--help"});
+    EXPECT_EQ(o.exit_code, 0) << command;
+    EXPECT_NE(o.out.find("Example"), std::string::npos) << o.out;
+    EXPECT_NE(o.out.find("\n  swarmgrid " + command + " "), std::string::npos) << o.out;
+  }
+  const std::string simulate = run({"simulate", "--help"}).out;
+  EXPECT_EQ(simulate.find('{'), std::string::npos) << simulate;
+  EXPECT_NE(simulate.find("--no-bollards"), std::string::npos) << simulate;
+  EXPECT_NE(run({"query", "jobs", "--help"}).out.find("table (default)"), std::string::npos);
+  EXPECT_NE(run({"query", "cells", "--help"}).out.find("table (default)"), std::string::npos);
+  // --bollards and --no-bollards still set and clear the flag, and do not go together.
+  EXPECT_NE(run({"simulate", "--bollards", "--print-scenario"}).out.find("\"bollards\": true"),
+            std::string::npos);
+  EXPECT_NE(run({"simulate", "--no-bollards", "--print-scenario"}).out.find("\"bollards\": false"),
+            std::string::npos);
+  EXPECT_EQ(run({"simulate", "--bollards", "--no-bollards"}).exit_code, 2);
+}
+
 TEST_F(Cli, HelpAndVersionExitZero) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"--help"}, std::vector<std::string>{"simulate", "--help"}}) {
