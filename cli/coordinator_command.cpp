@@ -54,8 +54,8 @@ int run_coordinator(CoordinatorFlags& f) {
   std::optional<coordinator::ZapHandler> zap;
   if (curve) zap.emplace(context, allowed, std::cerr);
   zmq::socket_t router = coordinator::listen(context, f.options.bind, keys ? &*keys : nullptr);
-  Store store = open_search(f.search.db, spec, "swarmgrid coordinator", std::cerr);
   install_stop_signals();
+  Store store = open_search(f.search.db, spec, "swarmgrid coordinator", std::cerr);
   // The bound endpoint, with the port libzmq chose when the bind asked for any (`*`).
   std::cerr << "coordinator: listening on " << coordinator::bound_endpoint(router)
             << (curve ? " with CURVE, " + std::to_string(allowed.size()) + " allowed key(s)"

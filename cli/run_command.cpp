@@ -32,8 +32,8 @@ int run_run(RunFlags& f) {
   zmq::context_t context(1);
   const std::string endpoint = "inproc://swarmgrid-run-" + std::to_string(::getpid());
   zmq::socket_t router = coordinator::listen(context, endpoint);
-  Store store = open_search(f.search.db, spec, "swarmgrid run", std::cerr);
   install_stop_signals();
+  Store store = open_search(f.search.db, spec, "swarmgrid run", std::cerr);
 
   f.coordinator.bind = endpoint;
   f.worker.endpoint = endpoint;

@@ -23,7 +23,7 @@
 
 namespace swarmgrid::cli {
 
-// Counts SIGINT/SIGTERM deliveries: 1 = stop gracefully, 2 = stop now.
+// Counts SIGINT/SIGTERM/SIGHUP deliveries: 1 = stop gracefully, 2 = stop now.
 inline std::atomic<int>& stop_requests() {
   static std::atomic<int> requests{0};
   return requests;
@@ -33,7 +33,10 @@ inline void on_stop_signal(int) {
   stop_requests().fetch_add(1);
 }
 
-// No SA_RESTART: a signal interrupts the poll loops (EINTR) so they notice it at once.
+// No SA_RESTART: a signal interrupts the poll loops (EINTR) so they notice it at once. SIGHUP
+// (the terminal closed) stops like Ctrl-C: flushed, the run's end recorded, resumable. Installed
+// before the store is opened, so that a signal while a search is being created lets the
+// creation finish and then stops at once.
 inline void install_stop_signals() {
   struct sigaction action {};
   action.sa_handler = on_stop_signal;
@@ -41,6 +44,7 @@ inline void install_stop_signals() {
   action.sa_flags = 0;
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGHUP, &action, nullptr);
 }
 
 // "10m", "30s", "1.5h", "500ms", or a plain number of seconds.

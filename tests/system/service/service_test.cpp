@@ -475,6 +475,40 @@ TEST(Service, InterruptedRunResumesOnTheSameFile) {
   EXPECT_EQ(dispatched(read_file(dir / "run2.log")), 100 - before);
 }
 
+// A closed terminal (SIGHUP) stops a run as Ctrl-C does: flushed, its end recorded, resumable.
+TEST(Service, HangupStopsARunLikeAnInterrupt) {
+  TempDir dir;
+  const auto db = dir / "search.db";
+  Process run(
+      {"run", "--preset", "test-small", "--db", db, "--threads", "2", "--test-job-delay-ms", "20"},
+      dir / "run.log");
+  ASSERT_TRUE(eventually([&] { return results_in(db) >= 5; })) << run.log();
+  run.signal(SIGHUP);
+  EXPECT_EQ(run.wait(), 130) << run.log();
+  EXPECT_NE(run.log().find("stopping on a signal"), std::string::npos) << run.log();
+  SqlFile d(db);
+  EXPECT_EQ(d.scalar("SELECT count(*) FROM provenance WHERE ended_at IS NULL"), 0);
+}
+
+// SIGINT while a large search is being created: the creation finishes, then the run stops at
+// once; the file holds the whole search and resumes.
+TEST(Service, InterruptWhileCreatingLeavesAWholeSearch) {
+  TempDir dir;
+  const auto db = dir / "big.db";
+  write_file(dir / "big.json", R"({"name": "big", "axes": [
+    {"field": "controller.vl2", "from": -1, "to": 1, "step": 0.002}], "seeds": 400})");
+  Process run({"run", "--spec", dir / "big.json", "--db", db, "--threads", "1"}, dir / "run.log");
+  ASSERT_TRUE(eventually([&] { return std::filesystem::exists(db); })) << run.log();
+  run.signal(SIGINT);
+  EXPECT_EQ(run.wait(), 130) << run.log();
+  const auto status = dir / "status.log";
+  ASSERT_EQ(run_swarmgrid({"status", "--db", db}, status), 0) << read_file(status);
+  EXPECT_NE(read_file(status).find("big (400400 jobs"), std::string::npos) << read_file(status);
+  SqlFile d(db);
+  EXPECT_EQ(d.scalar("SELECT count(*) FROM jobs"), 400400);
+  EXPECT_EQ(d.scalar("SELECT count(*) FROM provenance WHERE ended_at IS NULL"), 0);
+}
+
 // --- bad input ---------------------------------------------------------------------------------
 
 // One sentence on stderr, exit 2.
