@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -53,6 +54,21 @@ using namespace store_sql;
   }
 }
 
+// `path` as the path of a file: URI ('%', '?' and '#' escaped; relative paths stay relative).
+std::string uri_path(const std::string& path) {
+  std::string out;
+  for (const char c : path) {
+    if (c == '%' || c == '?' || c == '#') {
+      char buffer[4];
+      std::snprintf(buffer, sizeof buffer, "%%%02X", static_cast<unsigned char>(c));
+      out += buffer;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 bool file_exists(const std::string& path, struct stat* st) {
   return ::stat(path.c_str(), st) == 0;
 }
@@ -91,6 +107,74 @@ bool check_path(const std::string& path, bool writable, bool may_create) {
     refuse(path + " is not a swarmgrid database (it is not an SQLite file).");
   }
   return true;
+}
+
+// SQLite's files beside a WAL database: PATH-wal (the write-ahead log) and PATH-shm (its index).
+// One a writer cannot write (or a reader read) breaks the open with SQLite's "readonly" or
+// "cannot open" code; say which file, and the fix, before SQLite sees them.
+void check_side_files(const std::string& path, bool writable) {
+  for (const char* suffix : {"-shm", "-wal"}) {
+    const std::string side = path + suffix;
+    struct stat st {};
+    if (!file_exists(side, &st)) continue;
+    const bool shm = std::string(suffix) == "-shm";
+    // A reader copes with a read-only -shm (SQLite reads it as such); a writer cannot.
+    if (::access(side.c_str(), writable ? (R_OK | W_OK) : R_OK) == 0) continue;
+    refuse(side + " is not " + (writable ? "writable" : "readable") + " by this user (" +
+           std::strerror(errno) + "): it is SQLite's " +
+           (shm ? "index of the write-ahead log; while no swarmgrid process uses " + path +
+                      ", remove it (SQLite rebuilds it) or make it writable."
+                : "write-ahead log and may hold results; make it readable and writable by "
+                  "this user (chmod or chown) while no swarmgrid process uses " +
+                      path + "."));
+  }
+  const std::filesystem::path parent =
+      std::filesystem::absolute(std::filesystem::path(path)).parent_path();
+  if (writable && ::access(parent.c_str(), W_OK | X_OK) != 0) {
+    refuse("cannot write to " + path + ": its folder " + parent.string() +
+           " is not writable by this user (" + std::strerror(errno) +
+           "), and SQLite keeps its write-ahead log beside the file; make the folder writable or "
+           "move the database.");
+  }
+}
+
+// A read-only open of a WAL database needs PATH-shm, which SQLite creates in the folder. In a
+// folder this user cannot write, with no -shm there: without a log to read (no -wal, or an
+// empty one) the file alone is the whole database and is opened immutable; a log with content
+// cannot be read, and the sentence says how to get at it. Returns whether to open immutable.
+bool read_only_folder_needs_immutable(const std::string& path) {
+  const std::filesystem::path parent =
+      std::filesystem::absolute(std::filesystem::path(path)).parent_path();
+  if (::access(parent.c_str(), W_OK) == 0) return false;
+  struct stat st {};
+  if (file_exists(path + "-shm", &st)) return false;
+  char header[20] = {};
+  std::ifstream in(path, std::ios::binary);
+  in.read(header, sizeof header);
+  if (in.gcount() != 20 || header[18] != 2) return false;  // not WAL: nothing to create
+  if (file_exists(path + "-wal", &st) && st.st_size > 0) {
+    refuse(path + " has unmerged results in " + path + "-wal, which SQLite can read only with " +
+           path + "-shm beside it, and the folder " + parent.string() +
+           " is not writable by this user: run any swarmgrid command on it once as a user who "
+           "can write the folder, or copy the three files to a writable folder.");
+  }
+  return true;
+}
+
+// A reader leaves the folder as it found it. SQLite's read-only connection creates PATH-wal and
+// PATH-shm and never removes them; they go again when this reader made them, the log is empty
+// and no writer holds the lock (writers take it before SQLite opens the file, and cannot take
+// it while this holds it).
+void remove_readers_side_files(const std::string& path) {
+  struct stat st {};
+  if (!file_exists(path + "-wal", &st) || st.st_size != 0) return;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;
+  if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+    ::unlink((path + "-wal").c_str());
+    ::unlink((path + "-shm").c_str());
+  }
+  ::close(fd);
 }
 
 void refuse_unstorable_seeds(const Spec& spec) {
@@ -141,6 +225,11 @@ struct StoreAccess {
     s.writable_ = writable;
     s.options_ = options;
     (void)check_path(path, writable, may_create);
+    check_side_files(path, writable);
+    const bool immutable = !writable && read_only_folder_needs_immutable(path);
+    struct stat side {};
+    s.reader_made_side_files_ = !writable && !immutable && !file_exists(path + "-wal", &side) &&
+                                !file_exists(path + "-shm", &side);
     *created_file = false;
     if (writable) {
       // The advisory lock proves that no other writer (coordinator, retry) holds the file.
@@ -157,9 +246,11 @@ struct StoreAccess {
                "first.");
       }
     }
-    const int flags =
-        (writable ? SQLITE_OPEN_READWRITE : SQLITE_OPEN_READONLY) | SQLITE_OPEN_NOMUTEX;
-    if (sqlite3_open_v2(path.c_str(), &s.db_, flags, nullptr) != SQLITE_OK) {
+    const int flags = (writable ? SQLITE_OPEN_READWRITE : SQLITE_OPEN_READONLY) |
+                      SQLITE_OPEN_NOMUTEX | (immutable ? SQLITE_OPEN_URI : 0);
+    // No writer can run beside it: a writer would have to create PATH-wal in that folder.
+    const std::string name = immutable ? "file:" + uri_path(path) + "?immutable=1" : path;
+    if (sqlite3_open_v2(name.c_str(), &s.db_, flags, nullptr) != SQLITE_OK) {
       const std::string message = s.db_ ? sqlite3_errmsg(s.db_) : "out of memory";
       refuse("cannot open database " + path + ": " + message + ".");
     }
@@ -478,6 +569,7 @@ Store& Store::operator=(Store&& o) noexcept {
     keys_ = std::move(o.keys_);
     options_ = o.options_;
     writable_ = o.writable_;
+    reader_made_side_files_ = std::exchange(o.reader_made_side_files_, false);
     run_id_ = std::exchange(o.run_id_, 0);
   }
   return *this;
@@ -499,6 +591,8 @@ void Store::close_noexcept() {
   if (db_ != nullptr) {
     sqlite3_close_v2(db_);
     db_ = nullptr;
+    if (reader_made_side_files_) remove_readers_side_files(path_);
+    reader_made_side_files_ = false;
   }
   // Closed after SQLite: closing another descriptor of the file earlier would drop SQLite's
   // POSIX locks.

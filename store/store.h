@@ -344,6 +344,7 @@ class Store {
   friend struct StoreAccess;
   StoreOptions options_;
   bool writable_ = false;
+  bool reader_made_side_files_ = false;  // read-only, and no -wal/-shm existed at open
   int64_t run_id_ = 0;
 };
 

@@ -103,6 +103,9 @@ TEST_F(Commands, StatusQueryHeatmapRetry) {
 
   o = run({"query", "cells", "--db", db, "--format", "csv"});
   ASSERT_EQ(o.exit_code, 0) << o.err;
+  // The readers left no SQLite side files behind.
+  EXPECT_FALSE(std::filesystem::exists(db + "-wal"));
+  EXPECT_FALSE(std::filesystem::exists(db + "-shm"));
   Store store = Store::open_existing(db, false);
   EXPECT_EQ(o.out, format_table(query_cells(store), Format::csv));
   EXPECT_EQ(std::count(o.out.begin(), o.out.end(), '\n'), 26);  // header + 25 cells

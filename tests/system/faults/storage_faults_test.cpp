@@ -336,5 +336,37 @@ TEST_F(StorageFaults, FullDiskMidSearchKeepsResultsAndResumeFinishes) {
   EXPECT_EQ(s.rows("SELECT count(DISTINCT job_id) FROM series")[0][0], "200");
 }
 
+// A WAL database in a folder this user cannot write is still read (status), and a writer is
+// told why it cannot write; a -shm left unwritable names itself and the fix. Nothing changes.
+TEST_F(StorageFaults, ReadOnlyFolderAndSideFilesAreNamed) {
+  const auto folder = dir / "ro";
+  std::filesystem::create_directory(folder);
+  const auto db = folder / "search.db";
+  finished_search(db);
+  ASSERT_FALSE(std::filesystem::exists(db.string() + "-shm"));
+  const std::string bytes = read_file(db);
+  Limits nobody;
+  nobody.as_nobody = true;
+  std::filesystem::permissions(dir.path(), std::filesystem::perms::all);
+  std::filesystem::permissions(db, std::filesystem::perms::all);
+  using std::filesystem::perms;
+  std::filesystem::permissions(folder, perms::owner_all | perms::group_read | perms::group_exec |
+                                           perms::others_read | perms::others_exec);
+  const Outcome status = run_limited({"status", "--db", db.string()}, dir / "o.log", nobody);
+  EXPECT_EQ(status.code, 0) << status.output;
+  EXPECT_NE(status.output.find("8 done"), std::string::npos) << status.output;
+  expect_one_sentence(run_limited(run_args(dir / "stored.json", db), dir / "o.log", nobody),
+                      "is not writable by this user", "read-only folder, run");
+  std::filesystem::permissions(folder, perms::all);
+  write_file(db.string() + "-shm", "");
+  std::filesystem::permissions(db.string() + "-shm",
+                               perms::owner_read | perms::group_read | perms::others_read);
+  const Outcome shm = run_limited(run_args(dir / "stored.json", db), dir / "o.log", nobody);
+  expect_one_sentence(shm, db.string() + "-shm is not writable by this user",
+                      "read-only -shm, run");
+  EXPECT_NE(shm.output.find("remove it (SQLite rebuilds it)"), std::string::npos) << shm.output;
+  EXPECT_EQ(read_file(db), bytes) << "the database was not modified";
+}
+
 }  // namespace
 }  // namespace swarmgrid::test
