@@ -27,8 +27,14 @@ int run_status(const std::string& path) {
   std::cout << "search:   " << info.name << " (" << count_text(c.total, "job", "jobs")
             << ", sim_version " << info.sim_version << ", created " << utc_text(info.created_at)
             << ")\n";
+  // The lock tells a live coordinator's leases from those a dead one left (requeued when the
+  // next coordinator opens the file).
+  const bool live = Store::writer_running(path);
   std::cout << "jobs:     " << c.done << " done (" << pct(c.done) << "), " << c.failed
-            << " failed, " << c.leased << " running, " << c.pending << " pending\n";
+            << " failed, " << c.leased
+            << (live || c.leased == 0 ? " running"
+                                      : " leased by a coordinator that is no longer running")
+            << ", " << c.pending << " pending\n";
   const int64_t left = c.pending + c.leased;
   if (left == 0) {
     std::cout << "progress: finished"
@@ -40,7 +46,10 @@ int run_status(const std::string& path) {
   } else {
     const double rate = store.recent_rate(300);
     const double idle = now - info.updated_at;
-    if (idle > 60) {
+    if (!live) {
+      std::cout << "progress: no coordinator running; " << count_text(left, "job", "jobs")
+                << " left (run the coordinator again on this file to resume)\n";
+    } else if (idle > 60) {
       std::cout << "progress: no activity for " << duration_text(idle)
                 << " (no coordinator running?); " << count_text(left, "job", "jobs") << " left\n";
     } else if (rate > 0) {

@@ -553,6 +553,14 @@ Store Store::open_existing(const std::string& path, bool writable, const StoreOp
   return s;
 }
 
+bool Store::writer_running(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);
+  return held;
+}
+
 Store::Store(Store&& o) noexcept {
   *this = std::move(o);
 }

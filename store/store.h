@@ -255,6 +255,9 @@ class Store {
                              OpenReport* report = nullptr);
   // For status / query / heatmap (writable = false) and retry (writable = true): opens an
   // existing swarmgrid file and loads its spec from it. Never creates a file.
+  // Whether a writer (a coordinator, run or retry) has the file open now: it holds the
+  // exclusive lock for its lifetime, so a lease with no writer is left from a dead one.
+  static bool writer_running(const std::string& path);
   static Store open_existing(const std::string& path, bool writable,
                              const StoreOptions& options = {});
 

@@ -150,6 +150,28 @@ TEST_F(Commands, StatusQueryHeatmapRetry) {
   EXPECT_EQ(store.counts().failed, 0);
 }
 
+// A lease is "running" only while a writer holds the file's lock; one left by a dead
+// coordinator says so.
+TEST_F(Commands, StatusTellsALiveLeaseFromAStaleOne) {
+  const std::string path = dir.file("l.db");
+  {
+    Store store = Store::open_for_spec(path, load_preset("test-tiny"), test::test_provenance());
+    Batch batch;
+    batch.updates.push_back({JobUpdate::lease, store.jobs().front().index, "w1"});
+    store.commit(batch);
+    const Outcome live = run({"status", "--db", path});
+    ASSERT_EQ(live.exit_code, 0) << live.err;
+    EXPECT_NE(live.out.find(", 1 running, 7 pending"), std::string::npos) << live.out;
+  }
+  const Outcome stale = run({"status", "--db", path});
+  ASSERT_EQ(stale.exit_code, 0) << stale.err;
+  EXPECT_NE(stale.out.find(", 1 leased by a coordinator that is no longer running, 7 pending"),
+            std::string::npos)
+      << stale.out;
+  EXPECT_NE(stale.out.find("progress: no coordinator running; 8 jobs left"), std::string::npos)
+      << stale.out;
+}
+
 TEST_F(Commands, ReadCommandsRefuseFilesThatAreNotStores) {
   const std::string notes = dir.file("notes.txt");
   std::ofstream(notes) << "not a database\n";
