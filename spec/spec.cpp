@@ -11,7 +11,6 @@
 #include <stdexcept>
 
 #include "common/text.h"
-#include "spec/json_input.h"
 #include "spec/scenario_json.h"
 #include "strategy/strategy.h"
 
