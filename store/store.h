@@ -266,6 +266,9 @@ class Store {
                              OpenReport* report = nullptr);
   // For status / query / heatmap (writable = false) and retry (writable = true): opens an
   // existing swarmgrid file and loads its spec from it. Never creates a file.
+  // Whether a writer (a coordinator, run or retry) has the file open now: it holds the
+  // exclusive lock for its lifetime, so a lease with no writer is left from a dead one.
+  static bool writer_running(const std::string& path);
   static Store open_existing(const std::string& path, bool writable,
                              const StoreOptions& options = {});
 
@@ -358,6 +361,7 @@ class Store {
   friend struct DashboardReads;  // store/serve_reads.cpp
   StoreOptions options_;
   bool writable_ = false;
+  bool reader_made_side_files_ = false;  // read-only, and no -wal/-shm existed at open
   int64_t run_id_ = 0;
 };
 

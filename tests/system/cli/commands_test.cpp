@@ -4,6 +4,7 @@
 #include <cairo.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -102,6 +103,9 @@ TEST_F(Commands, StatusQueryHeatmapRetry) {
 
   o = run({"query", "cells", "--db", db, "--format", "csv"});
   ASSERT_EQ(o.exit_code, 0) << o.err;
+  // The readers left no SQLite side files behind.
+  EXPECT_FALSE(std::filesystem::exists(db + "-wal"));
+  EXPECT_FALSE(std::filesystem::exists(db + "-shm"));
   Store store = Store::open_existing(db, false);
   EXPECT_EQ(o.out, format_table(query_cells(store), Format::csv));
   EXPECT_EQ(std::count(o.out.begin(), o.out.end(), '\n'), 26);  // header + 25 cells
@@ -121,9 +125,21 @@ TEST_F(Commands, StatusQueryHeatmapRetry) {
   EXPECT_EQ(cairo_image_surface_get_width(s), 900);
   EXPECT_EQ(cairo_image_surface_get_height(s), 760);
   cairo_surface_destroy(s);
+  // Into a pipe: digits, never colour codes.
   o = run({"heatmap", "--db", db});
   ASSERT_EQ(o.exit_code, 0) << o.err;
-  EXPECT_NE(o.out.find("\x1b[48;5;"), std::string::npos);
+  EXPECT_EQ(o.out.find('\x1b'), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("ln(mean cost): "), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("0123456789"), std::string::npos) << o.out;
+  // A missing folder is made, as `render` does; a path through a file says the OS's reason.
+  o = run({"heatmap", "--db", db, "--out", dir.file("new/dir/fig.png")});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("new/dir/fig.png")));
+  std::ofstream(dir.file("plain")) << "x";
+  o = run({"heatmap", "--db", db, "--out", dir.file("plain/fig.png")});
+  EXPECT_EQ(o.exit_code, 2) << o.err;
+  EXPECT_EQ(o.err, "swarmgrid: cannot write " + dir.file("plain/fig.png") +
+                       ": cannot create the folder " + dir.file("plain") + ": Not a directory.\n");
   expect_refusal(run({"heatmap", "--db", db, "--x", "groups"}), "has no axis \"groups\"");
   expect_refusal(run({"heatmap", "--db", db, "--fix", "vl2"}), "--fix must be AXIS=VALUE");
 
@@ -132,6 +148,28 @@ TEST_F(Commands, StatusQueryHeatmapRetry) {
   EXPECT_NE(o.out.find("2 failed jobs put back to pending"), std::string::npos) << o.out;
   EXPECT_EQ(store.counts().pending, 2);
   EXPECT_EQ(store.counts().failed, 0);
+}
+
+// A lease is "running" only while a writer holds the file's lock; one left by a dead
+// coordinator says so.
+TEST_F(Commands, StatusTellsALiveLeaseFromAStaleOne) {
+  const std::string path = dir.file("l.db");
+  {
+    Store store = Store::open_for_spec(path, load_preset("test-tiny"), test::test_provenance());
+    Batch batch;
+    batch.updates.push_back({JobUpdate::lease, store.jobs().front().index, "w1"});
+    store.commit(batch);
+    const Outcome live = run({"status", "--db", path});
+    ASSERT_EQ(live.exit_code, 0) << live.err;
+    EXPECT_NE(live.out.find(", 1 running, 7 pending"), std::string::npos) << live.out;
+  }
+  const Outcome stale = run({"status", "--db", path});
+  ASSERT_EQ(stale.exit_code, 0) << stale.err;
+  EXPECT_NE(stale.out.find(", 1 leased by a coordinator that is no longer running, 7 pending"),
+            std::string::npos)
+      << stale.out;
+  EXPECT_NE(stale.out.find("progress: no coordinator running; 8 jobs left"), std::string::npos)
+      << stale.out;
 }
 
 TEST_F(Commands, ReadCommandsRefuseFilesThatAreNotStores) {
