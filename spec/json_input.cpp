@@ -102,7 +102,10 @@ class StrictReader {
       if (l.object) {
         out += (out.empty() ? "" : ".") + l.name;
       } else {
-        out += "[" + std::to_string(l.index < 0 ? 0 : l.index) + "]";
+        // Appended piece by piece: GCC 12 at -O3 warns falsely (-Wrestrict) on "[" + string&&.
+        out += '[';
+        out += std::to_string(l.index < 0 ? 0 : l.index);
+        out += ']';
       }
     }
     return out.empty() ? "(the top level)" : out;
