@@ -84,7 +84,9 @@ TEST(Convergence, TypedReadAndCurveEqualSql) {
     EXPECT_EQ(curve[i].n, static_cast<int64_t>(expected[i][3]));
     // SQLite's AVG sums in its own order: equal to rounding.
     EXPECT_NEAR(curve[i].ln_mean_cost, std::log(expected[i][4]), 1e-12);
-    if (i > 0) EXPECT_GT(curve[i].simulations, curve[i - 1].simulations);
+    if (i > 0) {
+      EXPECT_GT(curve[i].simulations, curve[i - 1].simulations);
+    }
   }
   // The last step's incumbent is the strategy's answer that query best marks.
   EXPECT_EQ(curve.back().candidate,
