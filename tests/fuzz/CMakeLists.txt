@@ -29,7 +29,9 @@ add_library(fuzz_under_test STATIC
   ${SWARMGRID_ROOT}/proto/codec.cpp
   ${SWARMGRID_ROOT}/proto/wire.cpp
   ${SWARMGRID_ROOT}/common/decimal.cpp
+  ${SWARMGRID_ROOT}/common/text.cpp
   ${SWARMGRID_ROOT}/spec/jobs.cpp
+  ${SWARMGRID_ROOT}/spec/json_input.cpp
   ${SWARMGRID_ROOT}/spec/presets.cpp
   ${SWARMGRID_ROOT}/spec/scenario_json.cpp
   ${SWARMGRID_ROOT}/spec/spec.cpp

@@ -563,7 +563,9 @@ TEST(RenderCommand, BadInputIsOneSentenceAndExit2) {
   expect_refused(d, with_tiny({"--frames", d.file("f")}), "--every");
   expect_refused(d, with_tiny({}), "--at");
   expect_refused(d, {"render", "--groups", "0", "--at", "0", "--out", d.file("a.png")}, "groups");
-  expect_refused(d, with_tiny({"--at", "1", "--out", d.file("no/such/dir/a.png")}), "cannot write");
+  // A missing folder is made (as for every figure); a path through a file is refused.
+  test::write_file(d.file("plain"), "x");
+  expect_refused(d, with_tiny({"--at", "1", "--out", d.file("plain/a.png")}), "Not a directory");
 }
 
 }  // namespace
