@@ -91,12 +91,15 @@ SearchInfo Store::search_info() {
   return info;
 }
 
-std::vector<WorkerRow> Store::workers() {
+std::vector<WorkerRow> Store::workers(bool count_results) {
   std::vector<WorkerRow> out;
+  // The per-worker COUNT scans the results: a caller that tallies them itself skips it.
+  const std::string results_column =
+      count_results ? "(SELECT COUNT(*) FROM results r WHERE r.worker = w.id)" : "0";
   Statement q(db_,
               "SELECT w.id, w.host, w.threads, w.sim_version, w.protocol_version, w.first_seen, "
-              "w.last_seen, (SELECT COUNT(*) FROM results r WHERE r.worker = w.id) "
-              "FROM workers w ORDER BY w.last_seen DESC, w.id");
+              "w.last_seen, " +
+                  results_column + " FROM workers w ORDER BY w.last_seen DESC, w.id");
   while (q.step()) {
     WorkerRow w;
     w.id = q.col_text(0);

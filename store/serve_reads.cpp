@@ -81,22 +81,7 @@ void tally_results_per_worker(Store& store, WorkerTally& tally) {
 }
 
 std::vector<WorkerRow> worker_rows(Store& store) {
-  std::vector<WorkerRow> out;
-  Statement q(db_of(store),
-              "SELECT id, host, threads, sim_version, protocol_version, first_seen, last_seen FROM "
-              "workers ORDER BY last_seen DESC, id");
-  while (q.step()) {
-    WorkerRow w;
-    w.id = q.col_text(0);
-    w.host = q.col_text(1);
-    w.threads = static_cast<int>(q.col_int(2));
-    w.sim_version = static_cast<int>(q.col_int(3));
-    w.protocol_version = static_cast<int>(q.col_int(4));
-    w.first_seen = q.col_double(5);
-    w.last_seen = q.col_double(6);
-    out.push_back(std::move(w));
-  }
-  return out;
+  return store.workers(false);
 }
 
 std::vector<ProvenanceRow> provenance_rows(Store& store) {

@@ -310,7 +310,7 @@ class Store {
   void close_run();
 
   SearchInfo search_info();
-  std::vector<WorkerRow> workers();
+  std::vector<WorkerRow> workers(bool count_results = true);
   // Results per second over the most recent results (up to `window_seconds` before the last
   // commit); 0 when fewer than two results.
   double recent_rate(double window_seconds = 300);
