@@ -1,6 +1,7 @@
-# Pure functions over stored rows: cell statistics, the heatmap grid, validation statistics, and
-# the paper's numbers with the rules that compare them.
-add_library(swarmgrid_analysis STATIC best.cpp cells.cpp convergence.cpp heatmap.cpp paper.cpp validation.cpp)
+# Pure functions over stored rows: cell statistics, the heatmap grid, validation statistics,
+# controllers compared on the same seeds, and the paper's numbers with the rules that compare them.
+add_library(swarmgrid_analysis STATIC best.cpp cells.cpp controllers.cpp convergence.cpp heatmap.cpp
+                                      paper.cpp validation.cpp)
 target_include_directories(swarmgrid_analysis PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarmgrid_analysis PUBLIC swarmgrid_store swarmgrid_spec
+target_link_libraries(swarmgrid_analysis PUBLIC swarmgrid_store swarmgrid_spec swarmgrid_strategy
                                          PRIVATE swarmgrid_common)

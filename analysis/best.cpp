@@ -100,4 +100,13 @@ Table query_best(Store& store, int64_t top, int64_t min_n) {
   return table;
 }
 
+std::optional<sim::Controller> method_best_controller(Store& store) {
+  const std::optional<int64_t> best = store.strategy_best();
+  if (!best) return std::nullopt;
+  for (const CandidateSample& s : store.candidate_samples()) {
+    if (s.candidate == *best) return job_scenario(store.spec(), s.values).controller;
+  }
+  return std::nullopt;
+}
+
 }  // namespace swarmgrid

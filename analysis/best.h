@@ -3,8 +3,10 @@
 // The best candidates of a search: `swarmgrid query best`.
 
 #include <cstdint>
+#include <optional>
 
 #include "analysis/table.h"
+#include "sim/scenario.h"
 #include "store/store.h"
 
 namespace swarmgrid {
@@ -17,5 +19,10 @@ namespace swarmgrid {
 // null; strategy_best 0). A method search's costs are summed in job order, so its figures do
 // not depend on the order results were committed in.
 Table query_best(Store& store, int64_t top, int64_t min_n = 1);
+
+// A method search's answer (the strategy_best candidate) as the controller its jobs run: the
+// base scenario's controller with the candidate's values. Unset before the first completed
+// batch.
+std::optional<sim::Controller> method_best_controller(Store& store);
 
 }  // namespace swarmgrid

@@ -12,12 +12,16 @@
 #include "analysis/heatmap.h"
 #include "analysis/table.h"
 #include "analysis/validation.h"
+#include "sim/scenario.h"
 
 namespace swarmgrid {
 
 // The paper's best controller cell (vl2, vr2) and its clustered proportion at 1800 s with 30
 // robots per group and bollards, in percent.
 inline constexpr double kPaperBestVl2 = -0.7, kPaperBestVr2 = -1.0;
+// The paper's whole controller (vl0, vr0, vl1, vr1, vl2, vr2), also the simulator's default.
+inline constexpr sim::Controller kPaperController{-0.7, -1.0,          1.0,
+                                                  -1.0, kPaperBestVl2, kPaperBestVr2};
 struct PaperPc {
   int groups;
   double pc_percent;

@@ -39,12 +39,17 @@ Command add_report_command(CLI::App& app) {
   auto o = std::make_shared<ReportCliOptions>();
   CLI::App* sub = app.add_subcommand(
       "report",
-      "Write the paper's figures, CSVs and report.md from grid and/or validation databases.");
+      "Write the paper's figures, CSVs and report.md from grid, validation, method-search and "
+      "controller-comparison databases.");
   sub->footer(
       "A database sweeping controller.vl2 and controller.vr2 gives heatmap.png/.svg and "
       "cells.csv; one with a time series gives validation_u.png, validation_pc.png and "
-      "validation.csv. snapshots.png is simulated directly. See docs/report.md.");
-  sub->add_option("--db", o->dbs, "A search's SQLite file (repeatable: a grid and a validation)")
+      "validation.csv; method searches give convergence.png/.svg; controllers zipped in one axis "
+      "give confirmation.csv or generalisation.csv with their verdicts. snapshots.png is "
+      "simulated directly. See docs/report.md.");
+  sub->add_option("--db", o->dbs,
+                  "A search's SQLite file (repeatable: a grid, a validation, method searches, a "
+                  "confirmation, a generalisation)")
       ->required()
       ->type_name("FILE");
   sub->add_option("--out", o->out, "Directory to write into (created if needed)")

@@ -176,6 +176,7 @@ std::string report_markdown(const ReportOptions& o, const ReportFindings& f,
   figures(md, o, f);
   comparison(md, f);
   md << method_section(f.methods, f.references);
+  md << comparison_section(f.comparisons);
   if (!notes.empty()) md << "## Discussion\n\n" << notes << (notes.back() == '\n' ? "" : "\n");
   return md.str();
 }

@@ -3,9 +3,11 @@
 // report.md, section by section, from what write_report gathered (internal to report/).
 
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
+#include "analysis/controllers.h"
 #include "analysis/convergence.h"
 #include "analysis/paper.h"
 #include "analysis/table.h"
@@ -42,6 +44,32 @@ struct MethodFindings {
 std::string method_section(const std::vector<MethodFindings>& methods,
                            const std::vector<ConvergenceReference>& references);
 
+// "- Database: …", the method, space, seeds and scenario of one database, as a list.
+void what_was_run(std::ostream& md, const DbSummary& s);
+
+// A controller the report knows by name: P, the grid's best cell, a method's answer, a mirror.
+struct NamedController {
+  std::string label;
+  sim::Controller controller;
+};
+// What report.md says about one database of controllers compared on the same seeds
+// (report/comparison_section.cpp).
+struct ComparisonFindings {
+  DbSummary summary;
+  std::vector<ControllerRuns> runs;
+  std::vector<NamedController> names;
+  // The method searches' answers (strategy_best), the controllers the verdicts are about.
+  struct Best {
+    std::string label, method;
+    sim::Controller controller;
+  };
+  std::vector<Best> bests;
+};
+// One "Confirmation" (one configuration) or "Generalisation" (several) section per database.
+std::string comparison_section(const std::vector<ComparisonFindings>& comparisons);
+// The table of that section as CSV (columns in docs/report.md).
+std::string comparison_csv(const ComparisonFindings& comparison);
+
 // Everything the report found; unset parts were not in the databases.
 struct ReportFindings {
   std::optional<DbSummary> grid, validation;
@@ -49,6 +77,7 @@ struct ReportFindings {
   std::vector<ValidationRow> validation_rows;
   std::vector<MethodFindings> methods;
   std::vector<ConvergenceReference> references;  // from the grid, for the convergence figure
+  std::vector<ComparisonFindings> comparisons;
 };
 
 std::string report_markdown(const ReportOptions& options, const ReportFindings& findings,

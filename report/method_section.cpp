@@ -33,6 +33,16 @@ void markdown_table(std::ostream& md, const Table& t) {
   md << '\n';
 }
 
+// A long list of seeds (a confirmation's 200) as its count and ends.
+std::string seeds_text(const nlohmann::json& seeds) {
+  constexpr size_t kListedSeeds = 10;
+  if (!seeds.is_array() || seeds.size() <= kListedSeeds) return "`" + seeds.dump() + "`";
+  return std::to_string(seeds.size()) + " listed, the first `" + seeds.front().dump() +
+         "`, the last `" + seeds.back().dump() + "`";
+}
+
+}  // namespace
+
 void what_was_run(std::ostream& md, const DbSummary& s) {
   const nlohmann::json& spec = s.spec_json;
   md << "- Database: `" << std::filesystem::path(s.path).filename().string() << "`, search \""
@@ -40,12 +50,11 @@ void what_was_run(std::ostream& md, const DbSummary& s) {
   if (spec.contains("method"))
     md << "- Method (budget in simulations): `" << spec["method"].dump() << "`\n";
   if (spec.contains("space")) md << "- Space: `" << spec["space"].dump() << "`\n";
-  if (spec.contains("seeds")) md << "- Seeds: `" << spec["seeds"].dump() << "`\n";
+  if (spec.contains("axes")) md << "- Axes: `" << spec["axes"].dump() << "`\n";
+  if (spec.contains("seeds")) md << "- Seeds: " << seeds_text(spec["seeds"]) << "\n";
   if (spec.contains("scenario")) md << "- Scenario: `" << spec["scenario"].dump() << "`\n";
   md << '\n';
 }
-
-}  // namespace
 
 std::string method_section(const std::vector<MethodFindings>& methods,
                            const std::vector<ConvergenceReference>& references) {

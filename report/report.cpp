@@ -13,6 +13,7 @@
 
 #include "analysis/best.h"
 #include "analysis/cells.h"
+#include "analysis/controllers.h"
 #include "analysis/convergence.h"
 #include "analysis/heatmap.h"
 #include "analysis/paper.h"
@@ -31,6 +32,8 @@ namespace fs = std::filesystem;
 struct Inputs {
   std::optional<Store> grid, validation;
   std::vector<Store> methods;      // any number of method searches
+  std::vector<Store> comparisons;  // controllers on the same seeds: at most one confirmation
+                                   // (one configuration) and one generalisation (several)
   std::optional<Heatmap> heatmap;  // of the grid
 };
 
@@ -64,8 +67,8 @@ Inputs open_inputs(const std::vector<std::string>& paths) {
   for (const std::string& path : paths) {
     Store store = Store::open_existing(path, false);
     const ReportKind kind = detect_kind(store.spec(), path);
-    if (kind == ReportKind::method) {
-      in.methods.push_back(std::move(store));
+    if (kind == ReportKind::method || kind == ReportKind::comparison) {
+      (kind == ReportKind::method ? in.methods : in.comparisons).push_back(std::move(store));
       continue;
     }
     std::optional<Store>& slot = kind == ReportKind::grid ? in.grid : in.validation;
@@ -150,6 +153,52 @@ void write_method_files(std::vector<Store>& methods, Output& out, ReportFindings
   write_convergence_figure(lines, f.references, out.file("convergence.svg"));
 }
 
+// The controllers a comparison's verdicts name: P, the grid's best cell, and each method
+// search's answer with its mirror image.
+void name_controllers(Inputs& in, ComparisonFindings& c) {
+  c.names.push_back({"P (the paper's)", kPaperController});
+  if (in.heatmap && in.heatmap->best_x >= 0) {
+    sim::Controller g = in.grid->spec().base.controller;
+    g.vl2 = in.heatmap->x_values[static_cast<size_t>(in.heatmap->best_x)].to_double();
+    g.vr2 = in.heatmap->y_values[static_cast<size_t>(in.heatmap->best_y)].to_double();
+    c.names.push_back({"G (the grid's best cell)", g});
+  }
+  for (Store& method : in.methods) {
+    const std::optional<sim::Controller> best = method_best_controller(method);
+    if (!best) continue;
+    const std::string label = "best of " + method.spec().name;
+    c.names.push_back({label, *best});
+    c.names.push_back({"mirror of " + label, mirrored(*best)});
+    c.bests.push_back({label, method.spec().method.value("name", std::string()), *best});
+  }
+}
+
+// Per comparison database: its controllers' runs, named, and confirmation.csv (one
+// configuration) or generalisation.csv (several).
+void write_comparison_files(Inputs& in, Output& out, ReportFindings& f) {
+  bool confirmation_seen = false, generalisation_seen = false;
+  for (Store& store : in.comparisons) {
+    ComparisonFindings c;
+    c.summary = summarize(store);
+    c.runs = controller_runs(store);
+    if (c.runs.empty()) {
+      throw std::invalid_argument(store.path() + " has no results yet: nothing to compare.");
+    }
+    name_controllers(in, c);
+    const bool one = std::all_of(c.runs.begin(), c.runs.end(), [&](const ControllerRuns& r) {
+      return r.configuration == c.runs.front().configuration;
+    });
+    bool& seen = one ? confirmation_seen : generalisation_seen;
+    if (seen) {
+      throw std::invalid_argument(std::string("two ") + (one ? "confirmation" : "generalisation") +
+                                  " databases given; give at most one of each.");
+    }
+    seen = true;
+    write_text_file(out.file(one ? "confirmation.csv" : "generalisation.csv"), comparison_csv(c));
+    f.comparisons.push_back(std::move(c));
+  }
+}
+
 // Fig. 2: one run of the snapshot scenario, drawn at the snapshot times.
 void write_snapshots(const ReportOptions& o, Output& out) {
   sim::World world(o.snapshot_scenario, o.snapshot_seed);
@@ -172,8 +221,9 @@ void write_snapshots(const ReportOptions& o, Output& out) {
 }  // namespace
 
 ReportKind detect_kind(const Spec& spec, const std::string& path) {
-  // First: a method search's space may hold controller.vl2 and controller.vr2 too.
+  // First: a method search's space, or a comparison's zip, may hold controller.vl2 and vr2 too.
   if (spec.adaptive()) return ReportKind::method;
+  if (is_controller_comparison(spec)) return ReportKind::comparison;
   if (spec.find_field("controller.vl2") != nullptr &&
       spec.find_field("controller.vr2") != nullptr) {
     return ReportKind::grid;
@@ -182,7 +232,8 @@ ReportKind detect_kind(const Spec& spec, const std::string& path) {
   throw std::invalid_argument(
       path + " holds search \"" + spec.name +
       "\", which is neither a controller grid (axes controller.vl2 and controller.vr2) nor a "
-      "validation with a time series (series_every), so there is nothing to report from it.");
+      "validation with a time series (series_every), nor a method search, nor controllers zipped "
+      "in one axis, so there is nothing to report from it.");
 }
 
 std::string validation_csv(const std::vector<ValidationRow>& rows) {
@@ -220,6 +271,7 @@ std::vector<std::string> write_report(const ReportOptions& o) {
     if (in.heatmap) findings.references = grid_references(*in.heatmap);
     write_method_files(in.methods, out, findings);
   }
+  if (!in.comparisons.empty()) write_comparison_files(in, out, findings);
   if (o.snapshots) write_snapshots(o, out);
   write_text_file(out.file("report.md"), report_markdown(o, findings, notes));
   return out.written;

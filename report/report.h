@@ -1,8 +1,8 @@
 #pragma once
 
-// `swarmgrid report`: reads a grid-search database and/or a validation database and writes the
-// paper's figures, tables and a markdown report into one directory. What each file holds is
-// documented in docs/report.md.
+// `swarmgrid report`: reads grid, validation, method-search and controller-comparison databases
+// and writes the paper's figures, tables and a markdown report into one directory. What each file
+// holds is documented in docs/report.md.
 
 #include <string>
 #include <vector>
@@ -18,6 +18,8 @@ enum class ReportKind {
   grid,        // sweeps controller.vl2 and controller.vr2 (the paper's Fig. 1)
   validation,  // stores a time series (series_every > 0) and sweeps no wheel speed
   method,      // a method search (the spec has a method and a space)
+  comparison,  // controllers listed in a zipped axis, run on the same seeds (a confirmation or
+               // a generalisation)
 };
 // Throws std::invalid_argument (one sentence) when the spec is neither.
 ReportKind detect_kind(const Spec& spec, const std::string& path);

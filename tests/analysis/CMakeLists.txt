@@ -5,3 +5,8 @@ target_link_libraries(query_test PRIVATE swarmgrid_analysis swarmgrid_render swa
                                          swarmgrid_test_support SQLite::SQLite3 PkgConfig::CAIRO
                                          GTest::gtest_main)
 gtest_discover_tests(query_test PROPERTIES LABELS analysis)
+
+# Controllers compared on the same seeds: pairing and the verdict rules at their thresholds.
+add_executable(controllers_test controllers_test.cpp)
+target_link_libraries(controllers_test PRIVATE swarmgrid_analysis GTest::gtest_main)
+gtest_discover_tests(controllers_test PROPERTIES LABELS analysis)

@@ -16,7 +16,10 @@
 #include <utility>
 #include <vector>
 
+#include "analysis/best.h"
+#include "analysis/controllers.h"
 #include "analysis/heatmap.h"
+#include "analysis/paper.h"
 #include "process.h"
 #include "report/report.h"
 #include "sim/version.h"
@@ -343,6 +346,144 @@ TEST(HeatmapValues, PaperGridIsLnOfTheSqlMean) {
   fs::copy_file(fs::path(SWARMGRID_SOURCE_DIR) / "docs/results/paper-grid.db", dir / "grid.db");
   // 30 seeds a cell, summed in another order by SQLite: agreement to 1e-13 of ln U (≈ 25).
   expect_heatmap_is_sql(dir.file("grid.db"), 1e-13);
+}
+
+// ------------------------------------------------------------ confirmation and generalisation
+
+// A real method search (random, 4 candidates × 1 seed each in a tiny world) whose answer the
+// comparison's verdicts are about; its costs do not matter here.
+const char* const kTinyMethodSpec = R"({"name": "tiny-random",
+  "scenario": {"groups": 2, "robots_per_group": 3, "arena": 60.0, "duration": 10.0},
+  "space": [{"field": "controller.vl0", "min": -1, "max": 1},
+            {"field": "controller.vr0", "min": -1, "max": 1},
+            {"field": "controller.vl1", "min": -1, "max": 1},
+            {"field": "controller.vr1", "min": -1, "max": 1},
+            {"field": "controller.vl2", "min": -1, "max": 1},
+            {"field": "controller.vr2", "min": -1, "max": 1}],
+  "method": {"name": "random", "budget": 4, "seeds_per_candidate": 1, "seed": 1},
+  "seeds": {"first": 1000001, "count": 100}})";
+
+sim::Controller tiny_method_best(const TempDir& dir) {
+  test::write_file(dir / "method.json", kTinyMethodSpec);
+  EXPECT_EQ(test::run_swarmgrid({"run", "--spec", dir.file("method.json"), "--db",
+                                 dir.file("method.db"), "--threads", "1"},
+                                dir / "method.log"),
+            0);
+  Store store = Store::open_existing(dir.file("method.db"), false);
+  return method_best_controller(store).value();
+}
+
+// A spec listing `controllers` (zipped) × `extra_axes` × seeds 1..n.
+std::string comparison_spec(const std::vector<sim::Controller>& controllers,
+                            const std::string& extra_axes, int seeds, double duration) {
+  nlohmann::json zip = nlohmann::json::array();
+  const char* names[] = {"vl0", "vr0", "vl1", "vr1", "vl2", "vr2"};
+  for (int k = 0; k < 6; ++k) {
+    nlohmann::json values = nlohmann::json::array();
+    for (const sim::Controller& c : controllers) {
+      const double v[] = {c.vl0, c.vr0, c.vl1, c.vr1, c.vl2, c.vr2};
+      values.push_back(v[k]);
+    }
+    zip.push_back({{"field", std::string("controller.") + names[k]}, {"values", values}});
+  }
+  nlohmann::json spec = {
+      {"name", "comparison"},
+      {"scenario",
+       {{"groups", 2}, {"robots_per_group", 3}, {"arena", 60.0}, {"duration", duration}}},
+      {"axes", nlohmann::json::array({{{"zip", zip}}})},
+      {"seeds", seeds}};
+  if (!extra_axes.empty()) {
+    for (const auto& a : nlohmann::json::parse(extra_axes)) spec["axes"].push_back(a);
+    spec["series_every"] = 600;
+  }
+  return spec.dump();
+}
+
+sim::Controller controller_of(const Spec& spec, const Job& job) {
+  return job_scenario(spec, job).controller;
+}
+
+std::string comparison_report(const TempDir& dir, const std::string& spec,
+                              const std::function<Written(const Spec&, const Job&)>& result) {
+  write_store(dir.file("comparison.db"), spec, result);
+  ReportOptions o;
+  o.dbs = {dir.file("method.db"), dir.file("comparison.db")};
+  o.out_dir = dir.file("out");
+  o.snapshots = false;
+  write_report(o);
+  return test::read_file(dir / "out/report.md");
+}
+
+// P costs 100 + seed; the method's best B costs `b_cost(seed)`; B's mirror costs as B.
+std::string confirmation_report(const std::function<double(double)>& b_cost) {
+  TempDir dir;
+  const sim::Controller b = tiny_method_best(dir);
+  return comparison_report(
+      dir, comparison_spec({kPaperController, b, mirrored(b)}, "", 20, 10),
+      [&](const Spec& spec, const Job& job) {
+        const double p = 100 + static_cast<double>(job.seed);
+        return Written{controller_of(spec, job) == kPaperController ? p : b_cost(p), 1, {}};
+      });
+}
+
+TEST(Verdicts, BetterThanThePaperNeedsPBelowOnePercent) {
+  // Lower on all 20 seeds: exact Wilcoxon p = 2^-19.
+  const std::string better = confirmation_report([](double p) { return p - 1 - 0.01 * p; });
+  EXPECT_NE(better.find("best of tiny-random against P: **a better controller than the paper's**"),
+            std::string::npos)
+      << better;
+  EXPECT_NE(better.find("Mirror of best of tiny-random: symmetric within noise"),
+            std::string::npos);
+  // A lower mean, but 9 of 20 seeds higher (the smallest differences): p ≈ 0.03.
+  const std::string unclear = confirmation_report([](double p) {
+    const int seed = static_cast<int>(p) - 100;
+    return seed <= 11 ? p - (1 + 0.01 * seed) : p + 0.9 + 0.001 * seed;
+  });
+  EXPECT_NE(unclear.find("best of tiny-random against P: **not shown better than the paper's**"),
+            std::string::npos)
+      << unclear;
+}
+
+TEST(Verdicts, MirrorThatScoresDifferentlyIsAsymmetric) {
+  TempDir dir;
+  const sim::Controller b = tiny_method_best(dir);
+  const std::string md = comparison_report(
+      dir, comparison_spec({kPaperController, b, mirrored(b)}, "", 20, 10),
+      [&](const Spec& spec, const Job& job) {
+        const double cost = 100 + static_cast<double>(job.seed % 5);
+        return Written{controller_of(spec, job) == mirrored(b) ? 1.2 * cost : cost, 1, {}};
+      });
+  EXPECT_NE(md.find("Mirror of best of tiny-random: **asymmetric**"), std::string::npos) << md;
+}
+
+TEST(Verdicts, GeneralisationHoldsWithinOnePointAtEighteenHundredSeconds) {
+  // pc at 1800 s: P 99 % everywhere; B `b_pc` with 2 groups and `b_pc_3` with 3.
+  auto report = [](double b_pc_3) {
+    TempDir dir;
+    const sim::Controller b = tiny_method_best(dir);
+    return comparison_report(
+        dir,
+        comparison_spec({kPaperController, b}, R"([{"field": "groups", "values": [2, 3]}])", 4,
+                        1800),
+        [&](const Spec& spec, const Job& job) {
+          const int groups = job_scenario(spec, job).groups;
+          const double pc = controller_of(spec, job) == kPaperController ? 0.99
+                            : groups == 2                                ? 0.985
+                                                                         : b_pc_3;
+          Written w;
+          w.pc = pc;
+          for (int k = 0; k <= 3; ++k) {
+            w.series.push_back({600.0 * k, 10, 1, pc, std::vector<double>(groups, pc)});
+          }
+          return w;
+        });
+  };
+  EXPECT_NE(report(0.9801).find("best of tiny-random: **holds** in all 2 configurations"),
+            std::string::npos);
+  const std::string fails = report(0.9799);
+  EXPECT_NE(fails.find("best of tiny-random: **does not hold** in 1 of 2: groups=3"),
+            std::string::npos)
+      << fails;
 }
 
 }  // namespace

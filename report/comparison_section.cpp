@@ -1,0 +1,246 @@
+// report.md's sections for controllers compared on the same seeds: per database a table of its
+// controllers against the paper's, then the verdicts of docs/results/controller-6d/rules.md —
+// with one configuration (a confirmation): "better than the paper's", the mirror check and
+// "beats random"; with several (a generalisation): pc at 1800 s against the paper's in each.
+
+#include <algorithm>
+#include <sstream>
+
+#include "common/text.h"
+#include "report/markdown.h"
+
+namespace swarmgrid {
+namespace {
+
+// The configurations of `runs` in their first-seen (job) order.
+std::vector<std::string> configurations(const std::vector<ControllerRuns>& runs) {
+  std::vector<std::string> out;
+  for (const ControllerRuns& r : runs) {
+    if (std::find(out.begin(), out.end(), r.configuration) == out.end())
+      out.push_back(r.configuration);
+  }
+  return out;
+}
+
+const ControllerRuns* find_runs(const std::vector<ControllerRuns>& runs,
+                                const std::string& configuration, const sim::Controller& c) {
+  for (const ControllerRuns& r : runs) {
+    if (r.configuration == configuration && r.controller == c) return &r;
+  }
+  return nullptr;
+}
+
+// Every label of `c`, joined by "; " (a method's best can also be the grid's cell).
+std::string label_of(const ComparisonFindings& f, const sim::Controller& c) {
+  std::string text;
+  for (const NamedController& n : f.names) {
+    if (n.controller == c) text += (text.empty() ? "" : "; ") + n.label;
+  }
+  return text;
+}
+
+std::vector<double> values_of(const ControllerRuns& r, double PairedRun::*field) {
+  std::vector<double> v;
+  for (const PairedRun& run : r.runs) v.push_back(run.*field);
+  return v;
+}
+
+std::vector<double> pc_1800_percent(const ControllerRuns& r) {
+  std::vector<double> v;
+  for (const PairedRun& run : r.runs) {
+    if (run.pc_1800) v.push_back(100 * *run.pc_1800);
+  }
+  return v;
+}
+
+std::string mean_sem_text(const MeanSem& m, int digits) {
+  if (m.n == 0) return "—";
+  return fixed_text(m.mean, digits) + " ± " + fixed_text(m.sem, digits);
+}
+
+// Mean costs are ~1e10: three significant digits in scientific notation read best.
+std::string cost_text(const MeanSem& m) {
+  if (m.n == 0) return "—";
+  std::ostringstream s;
+  s.precision(3);
+  s << std::scientific << m.mean << " ± " << m.sem;
+  return s.str();
+}
+
+std::string p_text(double p) {
+  std::ostringstream s;
+  s.precision(2);
+  s << (p < 1e-3 ? std::scientific : std::fixed) << p;
+  return s.str();
+}
+
+std::string ratio_text(const PairedComparison& c) {
+  return fixed_text(c.ratio.ratio, 4) + " [" + fixed_text(c.ratio.lo, 4) + ", " +
+         fixed_text(c.ratio.hi, 4) + "]";
+}
+
+void controllers_table(std::ostream& md, const ComparisonFindings& f,
+                       const std::vector<std::string>& configs) {
+  const bool several = configs.size() > 1;
+  md << '|' << (several ? " configuration |" : "")
+     << " controller | label | n | mean cost ± sem | ratio to P [95 % CI] | Wilcoxon p vs P | pc "
+        "at end (%) | u at end | pc at 1800 s (%) |\n|"
+     << (several ? "---|" : "") << "---|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& config : configs) {
+    const ControllerRuns* paper = find_runs(f.runs, config, kPaperController);
+    for (const ControllerRuns& r : f.runs) {
+      if (r.configuration != config) continue;
+      std::vector<double> pc = values_of(r, &PairedRun::pc);
+      for (double& v : pc) v *= 100;
+      md << '|' << (several ? " " + config + " |" : "") << ' ' << controller_text(r.controller)
+         << " | " << label_of(f, r.controller) << " | " << r.runs.size() << " | "
+         << cost_text(mean_sem(values_of(r, &PairedRun::cost))) << " | ";
+      if (paper != nullptr && paper != &r) {
+        const PairedComparison c = compare_costs(r, *paper);
+        md << ratio_text(c) << " | " << p_text(c.wilcoxon.p_value);
+      } else {
+        md << " | ";
+      }
+      md << " | " << mean_sem_text(mean_sem(pc), 2) << " | "
+         << mean_sem_text(mean_sem(values_of(r, &PairedRun::u)), 2) << " | "
+         << mean_sem_text(mean_sem(pc_1800_percent(r)), 2) << " |\n";
+    }
+  }
+  md << "\nMeans ± standard errors over the seeds; the ratio, its interval and the Wilcoxon test "
+        "pair the runs by seed with P = "
+     << controller_text(kPaperController) << " in the same configuration.\n\n";
+}
+
+// One configuration: is each method's answer better than P, does its mirror score alike, and
+// does each method beat random's answer.
+void confirmation_verdicts(std::ostream& md, const ComparisonFindings& f,
+                           const std::string& config) {
+  const ControllerRuns* paper = find_runs(f.runs, config, kPaperController);
+  const ComparisonFindings::Best* random = nullptr;
+  for (const auto& b : f.bests) {
+    if (b.method == "random") random = &b;
+  }
+  md << "Verdicts (rules fixed before the runs):\n\n";
+  for (const ComparisonFindings::Best& b : f.bests) {
+    const ControllerRuns* x = find_runs(f.runs, config, b.controller);
+    if (x == nullptr) {
+      md << "- " << b.label << ": not in this database.\n";
+      continue;
+    }
+    if (paper != nullptr) {
+      const PairedComparison c = compare_costs(*x, *paper);
+      md << "- " << b.label << " against P: "
+         << (is_better(c) ? "**a better controller than the paper's**"
+                          : "**not shown better than the paper's**")
+         << " (mean cost ratio " << ratio_text(c) << ", Wilcoxon p = " << p_text(c.wilcoxon.p_value)
+         << ", n = " << c.n << "; better means a lower mean with p < " << kBetterAlpha << ").\n";
+    }
+    if (const ControllerRuns* m = find_runs(f.runs, config, mirrored(b.controller))) {
+      const PairedComparison c = compare_costs(*m, *x);
+      md << "- Mirror of " << b.label << ": "
+         << (symmetric_within_noise(c) ? "symmetric within noise" : "**asymmetric**")
+         << " (mean(mirror) / mean = " << ratio_text(c) << ").\n";
+    }
+    if (random != nullptr && &b != random) {
+      if (const ControllerRuns* r = find_runs(f.runs, config, random->controller)) {
+        const PairedComparison c = compare_costs(*x, *r);
+        md << "- " << b.label << " against " << random->label << ": "
+           << (is_better(c) ? "beats random" : "does not beat random") << " (ratio "
+           << ratio_text(c) << ", Wilcoxon p = " << p_text(c.wilcoxon.p_value) << ").\n";
+      }
+    }
+  }
+  md << '\n';
+}
+
+// Several configurations: in each, each method's answer against P on pc at 1800 s.
+void generalisation_verdicts(std::ostream& md, const ComparisonFindings& f,
+                             const std::vector<std::string>& configs) {
+  md << "Verdicts (rules fixed before the runs): the multitask claim holds for a controller when "
+        "in every configuration its mean pc at 1800 s is at least P's minus max("
+     << shortest_text(kPcSlackPoints) << " point, " << shortest_text(kPcSlackErrors)
+     << " standard errors of the difference).\n\n";
+  for (const ComparisonFindings::Best& b : f.bests) {
+    int checked = 0;
+    std::vector<std::string> failed;
+    for (const std::string& config : configs) {
+      const ControllerRuns* x = find_runs(f.runs, config, b.controller);
+      const ControllerRuns* paper = find_runs(f.runs, config, kPaperController);
+      if (x == nullptr || paper == nullptr) continue;
+      const std::optional<PcCheck> check = pc_1800_check(*x, *paper);
+      if (!check) continue;
+      ++checked;
+      if (!check->holds) {
+        failed.push_back(config + " (" + fixed_text(check->x.mean, 2) + " % against " +
+                         fixed_text(check->ref.mean, 2) + " %, allowed drop " +
+                         fixed_text(check->allowed_drop, 2) + ")");
+      }
+    }
+    md << "- " << b.label << ": ";
+    if (checked == 0) {
+      md << "no configuration holds both it and P with a row at 1800 s.\n";
+    } else if (failed.empty()) {
+      md << "**holds** in all " << count_text(checked, "configuration", "configurations") << ".\n";
+    } else {
+      md << "**does not hold** in " << failed.size() << " of " << checked << ": ";
+      for (size_t i = 0; i < failed.size(); ++i) md << (i ? "; " : "") << failed[i];
+      md << ".\n";
+    }
+  }
+  md << '\n';
+}
+
+}  // namespace
+
+std::string comparison_section(const std::vector<ComparisonFindings>& comparisons) {
+  std::ostringstream md;
+  for (const ComparisonFindings& f : comparisons) {
+    const std::vector<std::string> configs = configurations(f.runs);
+    const bool confirmation = configs.size() == 1;
+    md << "## " << (confirmation ? "Confirmation" : "Generalisation") << ": " << f.summary.name
+       << "\n\n";
+    what_was_run(md, f.summary);
+    controllers_table(md, f, configs);
+    if (confirmation) {
+      confirmation_verdicts(md, f, configs.front());
+    } else {
+      generalisation_verdicts(md, f, configs);
+    }
+  }
+  return md.str();
+}
+
+std::string comparison_csv(const ComparisonFindings& f) {
+  std::ostringstream out;
+  out << "configuration,vl0,vr0,vl1,vr1,vl2,vr2,label,n,mean_cost,sem_cost,ratio_to_paper,"
+         "ratio_lo,ratio_hi,wilcoxon_p,pc_mean,pc_sem,u_mean,u_sem,pc_1800_mean,pc_1800_sem\n";
+  const auto put = [&out](const MeanSem& m) {
+    out << ',' << (m.n ? shortest_text(m.mean) : "") << ',' << (m.n ? shortest_text(m.sem) : "");
+  };
+  for (const ControllerRuns& r : f.runs) {
+    const sim::Controller& c = r.controller;
+    out << '"' << r.configuration << '"';
+    for (double v : {c.vl0, c.vr0, c.vl1, c.vr1, c.vl2, c.vr2}) out << ',' << shortest_text(v);
+    out << ",\"" << label_of(f, c) << "\"," << r.runs.size();
+    put(mean_sem(values_of(r, &PairedRun::cost)));
+    const ControllerRuns* paper = find_runs(f.runs, r.configuration, kPaperController);
+    if (paper != nullptr && paper != &r) {
+      const PairedComparison p = compare_costs(r, *paper);
+      out << ',' << shortest_text(p.ratio.ratio) << ',' << shortest_text(p.ratio.lo) << ','
+          << shortest_text(p.ratio.hi) << ',' << shortest_text(p.wilcoxon.p_value);
+    } else {
+      out << ",,,,";
+    }
+    put(mean_sem(values_of(r, &PairedRun::pc)));
+    put(mean_sem(values_of(r, &PairedRun::u)));
+    std::vector<double> pc_1800;
+    for (const PairedRun& run : r.runs) {
+      if (run.pc_1800) pc_1800.push_back(*run.pc_1800);
+    }
+    put(mean_sem(pc_1800));
+    out << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace swarmgrid
