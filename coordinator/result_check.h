@@ -18,6 +18,9 @@ namespace swarmgrid::coordinator {
 // per group of the job; series rows exactly at t = 0, every, 2·every … up to the end (none when
 // the spec has no series_every), each with one pc per group; wall_seconds >= 0. Otherwise one
 // sentence naming the first field that is wrong, e.g. "RESULT field 'pc' is 7, not in [0, 1]."
+// The checks run in that order of kinds: the job's identity, the result's shape (lengths, series
+// times), finiteness (sim::non_finite_metric, the one rule the worker and the store also use),
+// then the ranges.
 std::string check_result(const Spec& spec, const Job& job, const proto::Result& result);
 
 }  // namespace swarmgrid::coordinator

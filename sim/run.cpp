@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "sim/version.h"
 
@@ -42,6 +43,42 @@ RunResult run(const Scenario& scenario, uint64_t seed, const RunOptions& options
   result.final = snapshot(world);
   result.counters = world.counters();
   return result;
+}
+
+namespace {
+
+std::string non_finite_in(const std::string& where, const std::vector<double>& values) {
+  for (size_t k = 0; k < values.size(); ++k) {
+    if (!std::isfinite(values[k])) return where + " value " + std::to_string(k);
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string non_finite_metric(const RunResult& result) {
+  const Snapshot& f = result.final;
+  for (const auto& [name, value] : {std::pair{"cost", result.cost}, std::pair{"d", f.d},
+                                    std::pair{"u", f.u}, std::pair{"pc", f.pc}}) {
+    if (!std::isfinite(value)) return std::string("field '") + name + "'";
+  }
+  for (const auto& [name, values] :
+       {std::pair{"d_groups", &f.d_groups}, std::pair{"u_groups", &f.u_groups},
+        std::pair{"pc_groups", &f.pc_groups}}) {
+    std::string where = non_finite_in(std::string("field '") + name + "'", *values);
+    if (!where.empty()) return where;
+  }
+  for (size_t k = 0; k < result.series.size(); ++k) {
+    const SeriesRow& row = result.series[k];
+    const std::string field = "series row " + std::to_string(k) + " field '";
+    for (const auto& [name, value] :
+         {std::pair{"d", row.d}, std::pair{"u", row.u}, std::pair{"pc", row.pc}}) {
+      if (!std::isfinite(value)) return field + name + "'";
+    }
+    std::string where = non_finite_in(field + "pc_groups'", row.pc_groups);
+    if (!where.empty()) return where;
+  }
+  return {};
 }
 
 }  // namespace swarmgrid::sim

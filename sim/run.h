@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "sim/metrics.h"
@@ -34,5 +35,14 @@ struct RunResult {
 
 // Runs one job to its end. Throws ScenarioError for a scenario that cannot be built.
 RunResult run(const Scenario& scenario, uint64_t seed, const RunOptions& options = {});
+
+// The one rule that every metric of a result is a finite number (JSON has no NaN or infinity,
+// and one infinite cost would poison every mean): the metrics are cost, d, u, pc, the per-group
+// values, and each series row's d, u, pc and per-group pc. Returns where the first one that is
+// not finite sits, named as the wire names it ("field 'cost'", "field 'd_groups' value 1",
+// "series row 3 field 'pc'", "series row 3 field 'pc_groups' value 0"), or an empty string when
+// all are finite. The worker checks it before sending, the coordinator at its door, and the
+// store as its last guard before writing.
+std::string non_finite_metric(const RunResult& result);
 
 }  // namespace swarmgrid::sim

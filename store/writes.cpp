@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "common/text.h"
+#include "sim/run.h"
 #include "sim/version.h"
 #include "store/prepared.h"
 #include "store/schema.h"
@@ -17,10 +18,6 @@ namespace {
 
 using nlohmann::json;
 using namespace store_sql;
-
-bool finite_all(const std::vector<double>& v) {
-  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
-}
 
 json groups_json(const sim::Snapshot& s) {
   return json{{"d", s.d_groups}, {"u", s.u_groups}, {"pc", s.pc_groups}};
@@ -72,10 +69,9 @@ BatchReport Store::commit(const Batch& batch) {
   for (const JobUpdate& u : batch.updates) check_id(u.job_id);
   for (const ResultRecord& r : batch.results) {
     check_id(r.job_id);
-    const sim::Snapshot& f = r.run.final;
-    if (!std::isfinite(r.run.cost) || !std::isfinite(f.d) || !std::isfinite(f.u) ||
-        !std::isfinite(f.pc) || !finite_all(f.d_groups) || !finite_all(f.u_groups) ||
-        !finite_all(f.pc_groups) || !std::isfinite(r.wall_seconds)) {
+    // The coordinator's door refused these already; this guard keeps a store written by any
+    // other caller just as clean, with the same rule.
+    if (!sim::non_finite_metric(r.run).empty() || !std::isfinite(r.wall_seconds)) {
       throw std::invalid_argument("the result of job " + std::to_string(r.job_id) +
                                   " has a non-finite metric.");
     }

@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <memory>
@@ -44,13 +43,6 @@ std::string seconds_text(double seconds) {
 
 double seconds_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
-}
-
-bool all_finite(const std::vector<double>& values) {
-  for (double v : values) {
-    if (!std::isfinite(v)) return false;
-  }
-  return true;
 }
 
 // Appends one line with a single write(2): O_APPEND keeps lines of concurrent writers whole.
@@ -395,17 +387,12 @@ proto::Result simulate_job(const proto::Job& job) {
   run_options.series_every = job.series_every;
   const auto start = Clock::now();
   const sim::RunResult run = sim::run(scenario, job.seed, run_options);
-  const proto::Result r = proto::to_wire(run, job.lease, seconds_between(start, Clock::now()));
+  const double wall_seconds = seconds_between(start, Clock::now());
   // JSON has no NaN or infinity: say so instead of sending an unreadable message.
-  bool finite = std::isfinite(r.cost) && std::isfinite(r.d) && std::isfinite(r.u) &&
-                std::isfinite(r.pc) && all_finite(r.d_groups) && all_finite(r.u_groups) &&
-                all_finite(r.pc_groups);
-  for (const proto::SeriesRow& row : r.series) {
-    finite = finite && std::isfinite(row.d) && std::isfinite(row.u) && std::isfinite(row.pc) &&
-             all_finite(row.pc_groups);
+  if (!sim::non_finite_metric(run).empty()) {
+    throw std::runtime_error("the simulation produced a non-finite metric");
   }
-  if (!finite) throw std::runtime_error("the simulation produced a non-finite metric");
-  return r;
+  return proto::to_wire(run, job.lease, wall_seconds);
 }
 
 int run(const Options& options, zmq::context_t& context, const std::atomic<int>& stop_requests,

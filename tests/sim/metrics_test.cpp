@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/rng.h"
@@ -241,6 +243,38 @@ TEST(DiameterTracker, SmallGroups) {
       double ref = 0;
       for (int k = 0; k < 2; ++k) ref += sim::group_diameter_all_pairs(x, y, k * n, n);
       ASSERT_EQ(tr.total(x, y), ref) << "n=" << n;
+    }
+  }
+}
+
+// The one finiteness rule over a real run: empty while every metric is finite, and the first
+// spoiled metric named as the wire names it, for each kind of metric.
+TEST(NonFiniteMetric, NamesTheFirstSpoiledMetric) {
+  sim::Scenario sc = simtest::quiet_scenario(2, 3, 100);
+  sc.duration = 2;
+  sim::RunOptions options;
+  options.series_every = 1;
+  const sim::RunResult real = sim::run(sc, 5, options);
+  ASSERT_EQ(real.series.size(), 3u);
+  EXPECT_EQ(sim::non_finite_metric(real), "");
+  const double nan = std::nan(""), inf = INFINITY;
+  const std::vector<std::pair<void (*)(sim::RunResult&, double), std::string>> cases = {
+      {[](sim::RunResult& r, double v) { r.cost = v; }, "field 'cost'"},
+      {[](sim::RunResult& r, double v) { r.final.u = v; }, "field 'u'"},
+      {[](sim::RunResult& r, double v) { r.final.pc = v; }, "field 'pc'"},
+      {[](sim::RunResult& r, double v) { r.final.d_groups[1] = v; }, "field 'd_groups' value 1"},
+      {[](sim::RunResult& r, double v) { r.final.pc_groups[0] = v; }, "field 'pc_groups' value 0"},
+      {[](sim::RunResult& r, double v) { r.series[2].d = v; }, "series row 2 field 'd'"},
+      {[](sim::RunResult& r, double v) { r.series[1].pc_groups[1] = v; },
+       "series row 1 field 'pc_groups' value 1"},
+      // Two spoiled: the first in the order cost, d, u, pc, groups, series is named.
+      {[](sim::RunResult& r, double v) { r.series[0].u = v, r.final.d = v; }, "field 'd'"},
+  };
+  for (const auto& [spoil, where] : cases) {
+    for (double bad : {nan, inf, -inf}) {
+      sim::RunResult r = real;
+      spoil(r, bad);
+      EXPECT_EQ(sim::non_finite_metric(r), where) << bad;
     }
   }
 }
