@@ -2,8 +2,9 @@
 
 // Search specs: a base scenario, axes over scenario fields, seeds; jobs are the cartesian
 // product, numbered deterministically but identified by their axis values and seed (job_key;
-// docs/design.md, "Job identity"). The JSON format is documented in docs/spec.md. Parsing is
-// in spec.cpp, jobs and resume/extend rules in jobs.cpp, the presets in presets.cpp.
+// docs/design.md, "Job identity"). The JSON format is documented in docs/spec.md. Reading is
+// in spec_reader.cpp and method_spec.cpp, writing in spec_writer.cpp, jobs and resume/extend
+// rules in jobs.cpp, the presets in presets.cpp.
 
 #include <cstdint>
 #include <nlohmann/json.hpp>

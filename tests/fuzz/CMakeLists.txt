@@ -32,11 +32,15 @@ add_library(fuzz_under_test STATIC
   ${SWARMGRID_ROOT}/common/text.cpp
   ${SWARMGRID_ROOT}/spec/jobs.cpp
   ${SWARMGRID_ROOT}/spec/json_input.cpp
+  ${SWARMGRID_ROOT}/spec/method_spec.cpp
   ${SWARMGRID_ROOT}/spec/presets.cpp
   ${SWARMGRID_ROOT}/spec/scenario_json.cpp
   ${SWARMGRID_ROOT}/spec/spec.cpp
+  ${SWARMGRID_ROOT}/spec/spec_parse.cpp
+  ${SWARMGRID_ROOT}/spec/spec_reader.cpp
+  ${SWARMGRID_ROOT}/spec/spec_writer.cpp
   ${SWARMGRID_ROOT}/sim/scenario.cpp
-  # spec.cpp checks a method search's method by building its strategy.
+  # method_spec.cpp checks a method search's method by building its strategy.
   ${SWARMGRID_ROOT}/strategy/cmaes.cpp
   ${SWARMGRID_ROOT}/strategy/factory.cpp
   ${SWARMGRID_ROOT}/strategy/internal.cpp

@@ -1,4 +1,4 @@
-// libFuzzer target: the production spec parser (spec/spec.cpp) on arbitrary JSON text. The
+// libFuzzer target: the production spec parser (spec/spec_reader.cpp) on arbitrary JSON text. The
 // parser may only throw std::invalid_argument; an accepted spec must round-trip through
 // spec_to_json, and its first and last jobs must be computable.
 

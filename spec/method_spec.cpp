@@ -1,0 +1,176 @@
+// The method-search half of the spec reader and writer: the space a method searches, the seed
+// range it draws from, and the method itself (checked by building its strategy once).
+
+#include <cmath>
+#include <limits>
+#include <set>
+#include <stdexcept>
+
+#include "spec/scenario_json.h"
+#include "spec/spec_parse.h"
+#include "strategy/strategy.h"
+
+namespace swarmgrid::spec_detail {
+namespace {
+
+using nlohmann::json;
+
+// A method search has a space and a method, and no axes.
+void check_method_keys(const json& j, const Spec& spec) {
+  if (!j.contains("method"))
+    fail("spec key space needs a method (e.g. {\"name\": \"cmaes\", ...}).");
+  if (!j.contains("space")) fail("spec key method needs a space (the fields it searches).");
+  if (!spec.axes.empty()) {
+    fail("spec key axes cannot be combined with a method: a method search proposes its own jobs.");
+  }
+}
+
+// The field a space entry names: a real-valued scenario field, named once (its column, if
+// any, is read after the bounds).
+AxisField parse_space_axis(const json& s, const std::string& where,
+                           const std::map<std::string, FieldKind>& fields,
+                           std::set<std::string>& seen) {
+  AxisField axis;
+  if (!s["field"].is_string()) fail("spec key " + where + ".field must be a string.");
+  axis.field = s["field"].get<std::string>();
+  auto known = fields.find(axis.field);
+  if (known == fields.end()) {
+    fail("spec key " + where + ".field names no scenario key \"" + axis.field +
+         "\" (fields: " + known_fields(fields) + ").");
+  }
+  if (known->second != FieldKind::real) {
+    fail("spec key " + where + ".field " + axis.field +
+         " is not a real-valued field; a method searches real fields only.");
+  }
+  if (!seen.insert(axis.field).second) {
+    fail("spec key " + where + ".field lists " + axis.field + " a second time.");
+  }
+  axis.kind = FieldKind::real;
+  return axis;
+}
+
+// Finite min < max, and each bound a valid scenario on its own (the range checks name it).
+void parse_bounds(const json& s, const std::string& where, const sim::Scenario& base,
+                  SpaceField& f) {
+  for (const char* k : {"min", "max"}) {
+    if (!s[k].is_number()) fail("spec key " + where + "." + k + " must be a number.");
+  }
+  f.min = s["min"].get<double>();
+  f.max = s["max"].get<double>();
+  if (!(std::isfinite(f.min) && std::isfinite(f.max) && f.min < f.max)) {
+    fail("spec key " + where + " needs finite min < max.");
+  }
+  for (double v : {f.min, f.max}) {
+    json overrides = json::object();
+    set_scenario_field(overrides, f.axis.field, v);
+    try {
+      (void)scenario_from_json(overrides, base);
+    } catch (const std::invalid_argument& e) {
+      fail("spec key " + where + " bound " + Decimal::from_double(v).str() +
+           " is invalid: " + e.what());
+    }
+  }
+}
+
+// "space": [{field, min, max, column?}, ...], with column names assigned as for axes.
+std::vector<SpaceField> parse_space(const json& space, const sim::Scenario& base,
+                                    const std::map<std::string, FieldKind>& fields) {
+  if (!space.is_array() || space.empty()) {
+    fail("spec key space must be a non-empty list of {field, min, max}, not " + describe(space) +
+         ".");
+  }
+  std::vector<SpaceField> out;
+  std::vector<Axis> columns;  // one single-field axis per space field, to name the columns
+  std::set<std::string> seen;
+  for (size_t i = 0; i < space.size(); ++i) {
+    const std::string where = "space[" + std::to_string(i) + "]";
+    const json& s = space[i];
+    if (!s.is_object()) fail("spec key " + where + " must be an object, not " + describe(s) + ".");
+    check_keys(s, where, {"field", "min", "max", "column"});
+    for (const char* k : {"field", "min", "max"}) {
+      if (!s.contains(k)) fail("spec key " + where + "." + k + " is missing.");
+    }
+    SpaceField f;
+    f.axis = parse_space_axis(s, where, fields, seen);
+    parse_bounds(s, where, base, f);
+    if (s.contains("column")) {
+      if (!s["column"].is_string()) fail("spec key " + where + ".column must be a string.");
+      f.axis.column = s["column"].get<std::string>();
+    }
+    columns.push_back(Axis{{f.axis}});
+    out.push_back(std::move(f));
+  }
+  assign_columns(columns);
+  for (size_t i = 0; i < columns.size(); ++i) out[i].axis.column = columns[i].fields[0].column;
+  return out;
+}
+
+// "seeds": {"first": F, "count": C} or a count N for 1..N, staying below 2^63.
+void parse_seed_range(const json& j, Spec& spec) {
+  if (!j.contains("seeds")) {
+    fail(
+        "spec key seeds is missing (the range the method draws from: {\"first\": F, "
+        "\"count\": C}, or a count N for 1..N).");
+  }
+  const json& seeds = j["seeds"];
+  if (seeds.is_number_integer() && seeds.get<int64_t>() >= 1) {
+    spec.seed_first = 1;
+    spec.seed_count = seeds.get<uint64_t>();
+  } else if (seeds.is_object()) {
+    check_keys(seeds, "seeds", {"first", "count"});
+    for (const char* k : {"first", "count"}) {
+      if (!seeds.contains(k) || !seeds[k].is_number_integer() || seeds[k].get<int64_t>() < 0) {
+        fail(std::string("spec key seeds.") + k + " must be a whole number >= 0.");
+      }
+    }
+    spec.seed_first = seeds["first"].get<uint64_t>();
+    spec.seed_count = seeds["count"].get<uint64_t>();
+    if (spec.seed_count < 1) fail("spec key seeds.count must be at least 1.");
+  } else {
+    fail(
+        "spec key seeds of a method search must be a range {\"first\": F, \"count\": C} or a "
+        "count, not " +
+        describe(seeds) + ".");
+  }
+  const auto limit = static_cast<uint64_t>(std::numeric_limits<int64_t>::max());
+  if (spec.seed_first > limit || spec.seed_count > limit - spec.seed_first) {
+    fail("spec key seeds must stay below 2^63.");
+  }
+}
+
+// "method": an object the strategy factory accepts for this space and seed range.
+void parse_method(const json& method, Spec& spec) {
+  if (!method.is_object()) fail("spec key method must be an object, not " + describe(method) + ".");
+  spec.method = method;
+  try {
+    (void)strategy::make_strategy(method, search_box(spec),
+                                  strategy::SeedRange{spec.seed_first, spec.seed_count});
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    fail(what.starts_with("method key") ? "spec " + what : what);
+  }
+}
+
+}  // namespace
+
+void parse_method_search(const json& j, Spec& spec,
+                         const std::map<std::string, FieldKind>& fields) {
+  check_method_keys(j, spec);
+  spec.space = parse_space(j["space"], spec.base, fields);
+  parse_seed_range(j, spec);
+  parse_method(j["method"], spec);
+}
+
+void write_method_search(const Spec& spec, nlohmann::json& j) {
+  json space = json::array();
+  for (const SpaceField& f : spec.space) {
+    space.push_back(
+        {{"field", f.axis.field}, {"min", f.min}, {"max", f.max}, {"column", f.axis.column}});
+  }
+  j["space"] = std::move(space);
+  j["method"] = spec.method;
+  j["seeds"] = {{"first", spec.seed_first}, {"count", spec.seed_count}};
+  if (spec.series_every > 0) j["series_every"] = spec.series_every;
+}
+
+}  // namespace swarmgrid::spec_detail

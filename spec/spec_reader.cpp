@@ -1,0 +1,379 @@
+// Reading a spec: a grid search's scenario, axes and seeds here, a method search's space, seeds
+// and method in spec/method_spec.cpp.
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/text.h"
+#include "spec/scenario_json.h"
+#include "spec/spec.h"
+#include "spec/spec_parse.h"
+#include "strategy/strategy.h"
+
+namespace swarmgrid {
+namespace {
+
+using nlohmann::json;
+using namespace spec_detail;
+
+constexpr int64_t kMaxAxisValues = 1'000'000;
+constexpr int64_t kMaxJobs = 100'000'000;
+constexpr int64_t kMaxSeeds = 1'000'000;
+
+// Leaf paths of the scenario JSON ("groups", "controller.vl2") with their kinds.
+std::map<std::string, FieldKind> scenario_fields(const sim::Scenario& base) {
+  std::map<std::string, FieldKind> out;
+  const json j = scenario_to_json(base);
+  for (const auto& [key, value] : j.items()) {
+    if (value.is_object()) {
+      for (const auto& [sub, v] : value.items()) {
+        out[key + "." + sub] = v.is_boolean()          ? FieldKind::boolean
+                               : v.is_number_integer() ? FieldKind::integer
+                                                       : FieldKind::real;
+      }
+    } else {
+      out[key] = value.is_boolean()          ? FieldKind::boolean
+                 : value.is_number_integer() ? FieldKind::integer
+                                             : FieldKind::real;
+    }
+  }
+  return out;
+}
+
+Value parse_value(const json& v, FieldKind kind, const std::string& where) {
+  if (kind == FieldKind::boolean) {
+    if (!v.is_boolean())
+      fail("spec key " + where + " must be true or false, not " + describe(v) + ".");
+    return Value::of_bool(v.get<bool>());
+  }
+  Decimal d;
+  try {
+    if (v.is_number_integer()) {
+      d = v.is_number_unsigned() ? Decimal::parse(std::to_string(v.get<uint64_t>()))
+                                 : Decimal::from_int(v.get<int64_t>());
+    } else if (v.is_number_float()) {
+      d = Decimal::from_double(v.get<double>());
+    } else if (v.is_string()) {
+      d = Decimal::parse(v.get<std::string>());  // "0.1" written as a string is exact too
+    } else {
+      fail("spec key " + where + " must be a number, not " + describe(v) + ".");
+    }
+  } catch (const std::invalid_argument& e) {
+    if (std::string(e.what()).starts_with("spec key")) throw;
+    fail("spec key " + where + ": " + e.what());
+  }
+  if (kind == FieldKind::integer && !d.is_integer()) {
+    fail("spec key " + where + " must be a whole number, not " + d.str() + ".");
+  }
+  return Value::of(d);
+}
+
+json value_json(const Value& v, FieldKind kind) {
+  return v.to_json(kind);
+}
+
+const json& member(const json& object, const char* key) {
+  return object.at(key);
+}
+
+// "values": [...], each a value of the field's kind.
+std::vector<Value> listed_values(const json& a, const std::string& where, FieldKind kind) {
+  const json& values = member(a, "values");
+  if (!values.is_array() || values.empty()) {
+    fail("spec key " + where + ".values must be a non-empty list, not " + describe(values) + ".");
+  }
+  if (static_cast<int64_t>(values.size()) > kMaxAxisValues) {
+    fail("spec key " + where + ".values has more than 1000000 values.");
+  }
+  std::vector<Value> out;
+  for (size_t i = 0; i < values.size(); ++i) {
+    out.push_back(parse_value(values[i], kind, where + ".values[" + std::to_string(i) + "]"));
+  }
+  return out;
+}
+
+// "from", "to", "step": exact decimal steps from `from` up to `to` inclusive.
+std::vector<Value> range_values(const json& a, const std::string& where, const AxisField& axis) {
+  if (axis.kind == FieldKind::boolean) {
+    fail("spec key " + where + " sweeps boolean field " + axis.field +
+         " with from/to/step; give values [false, true].");
+  }
+  for (const char* k : {"from", "to", "step"}) {
+    if (!a.contains(k)) fail("spec key " + where + "." + k + " is missing.");
+  }
+  const Value from = parse_value(a["from"], axis.kind, where + ".from");
+  const Value to = parse_value(a["to"], axis.kind, where + ".to");
+  const Value step = parse_value(a["step"], axis.kind, where + ".step");
+  if (step.number.is_zero()) fail("spec key " + where + ".step must not be zero.");
+  if (step.number.is_negative() ? from.number < to.number : from.number > to.number) {
+    fail("spec key " + where + ".step must go from " + from.str() + " towards " + to.str() + " (" +
+         (step.number.is_negative() ? "from < to needs a positive step"
+                                    : "from > to needs a negative step") +
+         ").");
+  }
+  std::vector<Value> out;
+  for (int64_t k = 0;; ++k) {
+    const Decimal v = from.number + step.number.times(k);
+    if (step.number.is_negative() ? v < to.number : v > to.number) break;
+    if (k >= kMaxAxisValues) fail("spec key " + where + " gives more than 1000000 values.");
+    out.push_back(Value::of(v));
+  }
+  return out;
+}
+
+// Every value must make a valid scenario on its own (range checks name the field), and appear
+// once unless `in_zip` (there only the tuples must be distinct). A set, not a pairwise scan: an
+// axis may have a million values.
+void check_values(const AxisField& axis, const std::string& where, const sim::Scenario& base,
+                  bool in_zip) {
+  std::set<Value> seen;
+  for (size_t i = 0; i < axis.values.size(); ++i) {
+    if (!in_zip && !seen.insert(axis.values[i]).second) {
+      fail("spec key " + where + " lists value " + axis.values[i].str() + " twice.");
+    }
+    json overrides = json::object();
+    set_scenario_field(overrides, axis.field, value_json(axis.values[i], axis.kind));
+    try {
+      (void)scenario_from_json(overrides, base);
+    } catch (const std::invalid_argument& e) {
+      fail("spec key " + where + " value " + axis.values[i].str() + " is invalid: " + e.what());
+    }
+  }
+}
+
+// One swept field: {"field", "values" | "from"/"to"/"step", "column"?}.
+AxisField parse_axis_field(const json& a, const std::string& where, const sim::Scenario& base,
+                           const std::map<std::string, FieldKind>& fields, bool in_zip) {
+  if (!a.is_object()) fail("spec key " + where + " must be an object, not " + describe(a) + ".");
+  check_keys(a, where, {"field", "values", "from", "to", "step", "column"});
+  if (!a.contains("field")) fail("spec key " + where + ".field is missing.");
+  const json& f = member(a, "field");
+  if (!f.is_string()) {
+    fail("spec key " + where + ".field must be a string, not " + describe(f) + ".");
+  }
+  AxisField axis;
+  axis.field = f.get<std::string>();
+  auto known = fields.find(axis.field);
+  if (known == fields.end()) {
+    fail("spec key " + where + ".field names no scenario key \"" + axis.field +
+         "\" (fields: " + known_fields(fields) + ").");
+  }
+  axis.kind = known->second;
+  const bool has_values = a.contains("values");
+  const bool has_range = a.contains("from") || a.contains("to") || a.contains("step");
+  if (has_values == has_range) {
+    fail("spec key " + where + " must give either values or from, to and step.");
+  }
+  axis.values = has_values ? listed_values(a, where, axis.kind) : range_values(a, where, axis);
+  check_values(axis, where, base, in_zip);
+  if (a.contains("column")) {
+    const json& c = member(a, "column");
+    if (!c.is_string()) fail("spec key " + where + ".column must be a string.");
+    axis.column = c.get<std::string>();
+  }
+  return axis;
+}
+
+std::string prefix(std::string_view origin, const std::string& message) {
+  if (origin.empty()) return message;
+  return std::string(origin) + ": " + message;
+}
+
+std::string parse_name(const json& j) {
+  if (!j.contains("name")) fail("spec key name is missing.");
+  if (!j["name"].is_string())
+    fail("spec key name must be a string, not " + describe(j["name"]) + ".");
+  std::string name = j["name"].get<std::string>();
+  if (name.empty() || name.size() > 100 || !std::all_of(name.begin(), name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+      })) {
+    fail("spec key name must be 1 to 100 letters, digits, '-', '_' or '.', not " +
+         describe(j["name"]) + ".");
+  }
+  return name;
+}
+
+std::string parse_description(const json& j) {
+  if (!j.contains("description")) return {};
+  if (!j["description"].is_string()) fail("spec key description must be a string.");
+  return j["description"].get<std::string>();
+}
+
+sim::Scenario parse_base_scenario(const json& s) {
+  if (!s.is_object()) fail("spec key scenario must be an object, not " + describe(s) + ".");
+  try {
+    return scenario_from_json(s);
+  } catch (const std::invalid_argument& e) {
+    fail(std::string("spec key scenario is invalid: ") + e.what());
+  }
+}
+
+// {"zip": [axis, axis, ...]}: fields whose values advance together.
+Axis parse_zip_axis(const json& a, const std::string& where, const sim::Scenario& base,
+                    const std::map<std::string, FieldKind>& fields) {
+  check_keys(a, where, {"zip"});
+  const json& zip = a["zip"];
+  if (!zip.is_array() || zip.size() < 2) {
+    fail("spec key " + where + ".zip must be a list of at least two axes.");
+  }
+  Axis axis;
+  for (size_t k = 0; k < zip.size(); ++k) {
+    const std::string w = where + ".zip[" + std::to_string(k) + "]";
+    if (zip[k].is_object() && zip[k].contains("zip")) {
+      fail("spec key " + w + " is a zip inside a zip; list all zipped fields in one zip.");
+    }
+    axis.fields.push_back(parse_axis_field(zip[k], w, base, fields, true));
+    if (axis.fields.back().values.size() != axis.fields.front().values.size()) {
+      fail(
+          "spec key " + w + " has " +
+          count_text(static_cast<long long>(axis.fields.back().values.size()), "value", "values") +
+          " but " + where + ".zip[0] has " +
+          count_text(static_cast<long long>(axis.fields.front().values.size()), "value", "values") +
+          "; zipped axes advance together and need the same number of values.");
+    }
+  }
+  std::set<std::vector<Value>> seen;
+  for (size_t i = 0; i < axis.size(); ++i) {
+    const std::vector<Value> t = axis.values_at(i);
+    if (!seen.insert(t).second)
+      fail("spec key " + where + ".zip lists " + tuple_text(t) + " twice.");
+  }
+  return axis;
+}
+
+// The axes in spec order, each field swept once, with their column names.
+std::vector<Axis> parse_axes(const json& axes, const sim::Scenario& base) {
+  if (!axes.is_array()) fail("spec key axes must be a list, not " + describe(axes) + ".");
+  const auto fields = scenario_fields(base);
+  std::vector<Axis> out;
+  std::set<std::string> swept;
+  for (size_t i = 0; i < axes.size(); ++i) {
+    const std::string where = "axes[" + std::to_string(i) + "]";
+    const json& a = axes[i];
+    Axis axis;
+    if (a.is_object() && a.contains("zip")) {
+      axis = parse_zip_axis(a, where, base, fields);
+    } else {
+      axis.fields.push_back(parse_axis_field(a, where, base, fields, false));
+    }
+    for (size_t k = 0; k < axis.fields.size(); ++k) {
+      if (!swept.insert(axis.fields[k].field).second) {
+        fail("spec key " + where + (axis.zipped() ? ".zip[" + std::to_string(k) + "]" : "") +
+             ".field sweeps " + axis.fields[k].field + " a second time.");
+      }
+    }
+    out.push_back(std::move(axis));
+  }
+  assign_columns(out);
+  return out;
+}
+
+// "seeds": N means 1..N; a list gives distinct seeds below 2^63 (the store keeps int64).
+std::vector<uint64_t> parse_seeds(const json& j) {
+  if (!j.contains("seeds"))
+    fail("spec key seeds is missing (a count N for seeds 1..N, or a list).");
+  const json& seeds = j["seeds"];
+  std::vector<uint64_t> out;
+  if (seeds.is_number_integer()) {
+    const int64_t n = seeds.get<int64_t>();
+    if (n < 1 || n > kMaxSeeds) {
+      fail("spec key seeds must be a count from 1 to 1000000, not " + seeds.dump() + ".");
+    }
+    for (int64_t s = 1; s <= n; ++s) out.push_back(static_cast<uint64_t>(s));
+    return out;
+  }
+  if (!seeds.is_array()) {
+    fail("spec key seeds must be a count or a list of seeds, not " + describe(seeds) + ".");
+  }
+  if (seeds.empty()) fail("spec key seeds must not be an empty list.");
+  if (static_cast<int64_t>(seeds.size()) > kMaxSeeds)
+    fail("spec key seeds lists more than 1000000 seeds.");
+  std::set<uint64_t> seen;
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    if (!seeds[i].is_number_integer() ||
+        (!seeds[i].is_number_unsigned() && seeds[i].get<int64_t>() < 0)) {
+      fail("spec key seeds[" + std::to_string(i) + "] must be a whole number ≥ 0, not " +
+           describe(seeds[i]) + ".");
+    }
+    const auto s = seeds[i].get<uint64_t>();
+    if (s > static_cast<uint64_t>(std::numeric_limits<int64_t>::max())) {
+      fail("spec key seeds[" + std::to_string(i) + "] must be below 2^63.");
+    }
+    if (!seen.insert(s).second) fail("spec key seeds lists seed " + std::to_string(s) + " twice.");
+    out.push_back(s);
+  }
+  return out;
+}
+
+double parse_series_every(const json& se) {
+  if (!se.is_number())
+    fail("spec key series_every must be a number of simulated seconds, not " + describe(se) + ".");
+  const Decimal d = se.is_number_integer() ? Decimal::from_int(se.get<int64_t>())
+                                           : Decimal::from_double(se.get<double>());
+  // A whole number of 0.1 s control periods, so rows fall on control steps.
+  if (d.is_negative() || !d.times(10).is_integer()) {
+    fail("spec key series_every must be 0 or a positive multiple of 0.1 s, not " + d.str() + ".");
+  }
+  return d.to_double();
+}
+
+// At most kMaxJobs jobs, counted without overflow.
+void check_job_count(const Spec& spec) {
+  int64_t total = static_cast<int64_t>(spec.seeds.size());
+  for (const Axis& a : spec.axes) {
+    if (total > kMaxJobs / static_cast<int64_t>(a.size())) {
+      fail("spec key axes makes more than 100000000 jobs.");
+    }
+    total *= static_cast<int64_t>(a.size());
+  }
+  if (total > kMaxJobs) fail("spec key axes makes more than 100000000 jobs.");
+}
+
+// `swarmgrid spec show` writes "cells" and "jobs"; read back, they must still be right.
+void check_totals(const json& j, const Spec& spec) {
+  if (j.contains("cells") && j["cells"] != json(spec.cells())) {
+    fail("spec key cells says " + describe(j["cells"]) + " but the axes make " +
+         std::to_string(spec.cells()) + " cells.");
+  }
+  if (j.contains("jobs") && j["jobs"] != json(spec.jobs())) {
+    fail("spec key jobs says " + describe(j["jobs"]) + " but the spec makes " +
+         std::to_string(spec.jobs()) + " jobs.");
+  }
+}
+
+}  // namespace
+
+Spec parse_spec(const nlohmann::json& j, std::string_view origin) {
+  try {
+    if (!j.is_object()) fail("a spec must be a JSON object, not " + describe(j) + ".");
+    check_keys(j, "",
+               {"name", "description", "scenario", "axes", "seeds", "series_every", "cells", "jobs",
+                "space", "method"});
+    Spec spec;
+    spec.name = parse_name(j);
+    spec.description = parse_description(j);
+    if (j.contains("scenario")) spec.base = parse_base_scenario(j["scenario"]);
+    if (j.contains("axes")) spec.axes = parse_axes(j["axes"], spec.base);
+    if (j.contains("method") || j.contains("space")) {
+      parse_method_search(j, spec, scenario_fields(spec.base));
+    } else {
+      spec.seeds = parse_seeds(j);
+    }
+    if (j.contains("series_every")) spec.series_every = parse_series_every(j["series_every"]);
+    check_job_count(spec);
+    check_totals(j, spec);
+    return spec;
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(prefix(origin, e.what()));
+  } catch (const json::exception& e) {
+    throw std::invalid_argument(prefix(origin, std::string("invalid spec: ") + e.what()));
+  }
+}
+
+}  // namespace swarmgrid
