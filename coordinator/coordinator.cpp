@@ -171,6 +171,12 @@ class Scheduler {
   void dispatch();
   void heartbeat(Clock::time_point now);
   void send_done();
+  // The parts of run(): one poll and the messages it brought (false when a signal cut the poll
+  // short), the timed duties of a pass, the stop after the loop, and the final summary.
+  bool receive(Clock::time_point next_heartbeat);
+  void keep_time(Clock::time_point& next_heartbeat, Clock::time_point& next_seen);
+  void stop(bool interrupted);
+  void summarise(Clock::time_point start, bool interrupted);
 
   const Options& options_;
   std::ostream& log_;
@@ -593,10 +599,12 @@ void Scheduler::send_done() {
   }
 }
 
+// One poll loop: read what arrived, hand out jobs, keep the clocks (heartbeats, lost workers,
+// worker sightings), show progress; then stop and say what the file holds.
 Summary Scheduler::run(const std::atomic<int>& stop_requests) {
   const auto start = Clock::now();
-  auto next_heartbeat = start + milliseconds(options_.heartbeat_ms);
-  auto next_seen = start + kWorkersSeenEvery;
+  Clock::time_point next_heartbeat = start + milliseconds(options_.heartbeat_ms);
+  Clock::time_point next_seen = start + kWorkersSeenEvery;
   bool interrupted = false;
   progress_.tick(progress_state(), true);
 
@@ -610,38 +618,52 @@ Summary Scheduler::run(const std::atomic<int>& stop_requests) {
       summary_.exit_code = kExitError;
       break;
     }
-    auto now = Clock::now();
-    const auto wait = std::clamp<int64_t>(
-        std::chrono::duration_cast<milliseconds>(next_heartbeat - now).count(), 0, 100);
-    zmq_pollitem_t items[] = {{socket_.handle(), 0, ZMQ_POLLIN, 0}};
-    if (zmq_poll(items, 1, static_cast<long>(wait)) < 0) {
-      if (zmq_errno() == EINTR) continue;
-      throw zmq::error_t();
-    }
-    if (items[0].revents & ZMQ_POLLIN) {
-      proto::Envelope envelope;
-      for (int i = 0; i < kMaxMessagesPerPass && proto::receive(socket_, true, envelope); ++i) {
-        handle(envelope);
-      }
-    }
+    if (!receive(next_heartbeat)) continue;  // a signal interrupted the poll: look again
     dispatch();
-    now = Clock::now();
-    if (now >= next_heartbeat) {
-      next_heartbeat = now + milliseconds(options_.heartbeat_ms);
-      heartbeat(now);
-    }
-    for (const std::string& identity : unreachable_) lose_worker(identity, "disconnected");
-    unreachable_.clear();
-    if (now >= next_seen) {
-      next_seen = now + kWorkersSeenEvery;
-      for (const auto& [identity, w] : workers_) {
-        writer_->worker(
-            WorkerSeen{w.name, w.host, w.threads, sim::kSimVersion, proto::kProtocolVersion, 0});
-      }
-    }
+    keep_time(next_heartbeat, next_seen);
     if (options_.progress != ProgressMode::none) progress_.tick(progress_state());
   }
 
+  stop(interrupted);
+  summarise(start, interrupted);
+  return summary_;
+}
+
+bool Scheduler::receive(Clock::time_point next_heartbeat) {
+  const auto wait = std::clamp<int64_t>(
+      std::chrono::duration_cast<milliseconds>(next_heartbeat - Clock::now()).count(), 0, 100);
+  zmq_pollitem_t items[] = {{socket_.handle(), 0, ZMQ_POLLIN, 0}};
+  if (zmq_poll(items, 1, static_cast<long>(wait)) < 0) {
+    if (zmq_errno() == EINTR) return false;
+    throw zmq::error_t();
+  }
+  if (items[0].revents & ZMQ_POLLIN) {
+    proto::Envelope envelope;
+    for (int i = 0; i < kMaxMessagesPerPass && proto::receive(socket_, true, envelope); ++i) {
+      handle(envelope);
+    }
+  }
+  return true;
+}
+
+void Scheduler::keep_time(Clock::time_point& next_heartbeat, Clock::time_point& next_seen) {
+  const auto now = Clock::now();
+  if (now >= next_heartbeat) {
+    next_heartbeat = now + milliseconds(options_.heartbeat_ms);
+    heartbeat(now);
+  }
+  for (const std::string& identity : unreachable_) lose_worker(identity, "disconnected");
+  unreachable_.clear();
+  if (now >= next_seen) {
+    next_seen = now + kWorkersSeenEvery;
+    for (const auto& [identity, w] : workers_) {
+      writer_->worker(
+          WorkerSeen{w.name, w.host, w.threads, sim::kSimVersion, proto::kProtocolVersion, 0});
+    }
+  }
+}
+
+void Scheduler::stop(bool interrupted) {
   if (finished()) send_done();
   if (interrupted) {
     int64_t in_flight = 0;
@@ -655,6 +677,9 @@ Summary Scheduler::run(const std::atomic<int>& stop_requests) {
     if (summary_.exit_code != kExitError) log_ << "coordinator: " << *error << std::endl;
     summary_.exit_code = kExitError;
   }
+}
+
+void Scheduler::summarise(Clock::time_point start, bool interrupted) {
   // Say what the file holds: after a failed commit, results accepted in memory were not stored.
   summary_.done = done_at_open_ + writer_->results_committed();
   summary_.seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -680,7 +705,6 @@ Summary Scheduler::run(const std::atomic<int>& stop_requests) {
          << " job(s) failed for good; `swarmgrid retry --db FILE` puts them back in the queue"
          << std::endl;
   }
-  return summary_;
 }
 
 }  // namespace
