@@ -12,7 +12,8 @@ add_custom_command(
   COMMENT "Compiling the dashboard's page into the binary"
   VERBATIM)
 
-add_library(swarmgrid_serve STATIC api.cpp server.cpp snapshot.cpp ${SERVE_ASSETS_CPP})
+add_library(swarmgrid_serve STATIC api.cpp http.cpp routes.cpp server.cpp snapshot.cpp
+                                   ${SERVE_ASSETS_CPP})
 target_include_directories(swarmgrid_serve PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarmgrid_serve PRIVATE swarmgrid_render swarmgrid_analysis swarmgrid_store
                                               swarmgrid_spec swarmgrid_sim swarmgrid_common
