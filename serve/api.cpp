@@ -232,29 +232,38 @@ std::string cells_json_text(Store& store) {
   return format_table(query_cells(store), Format::json);
 }
 
-json heatmap_json(Store& store, const Params& params) {
-  allow_only(params, {"x", "y", "fix"}, "heatmap");
-  const Spec& spec = store.spec();
+namespace {
+
+// x, y and the pinned axes a heatmap request names (each checked against the spec later).
+struct HeatmapRequest {
   std::string x, y;
   std::vector<std::pair<std::string, std::string>> fixed;
+};
+
+HeatmapRequest heatmap_request(const Params& params) {
+  allow_only(params, {"x", "y", "fix"}, "heatmap");
+  HeatmapRequest r;
   for (const auto& [name, value] : params) {
-    if (name == "x") x = value;
-    if (name == "y") y = value;
+    if (name == "x") r.x = value;
+    if (name == "y") r.y = value;
     if (name == "fix") {
       const auto eq = value.find('=');
       if (eq == std::string::npos || eq == 0 || eq + 1 == value.size()) {
         throw ApiError(400, "fix must be AXIS=VALUE (e.g. fix=groups=3), not \"" + value + "\".");
       }
-      fixed.emplace_back(value.substr(0, eq), value.substr(eq + 1));
+      r.fixed.emplace_back(value.substr(0, eq), value.substr(eq + 1));
     }
   }
   if (params.count("x") > 1 || params.count("y") > 1) {
     throw ApiError(400, "give x and y at most once each.");
   }
-  ReadSnapshot snapshot(store);  // the grid and the statistics from the same commits
-  std::optional<Heatmap> h;
+  return r;
+}
+
+// The grid of `swarmgrid heatmap`, or none while the slice has no results.
+std::optional<Heatmap> heatmap_or_empty(Store& store, const HeatmapRequest& r) {
   try {
-    h = build_heatmap(store, x, y, fixed);
+    return build_heatmap(store, r.x, r.y, r.fixed);
   } catch (const std::invalid_argument& e) {
     // A live search starts empty: a slice without results is an empty grid. Every other
     // refusal (unknown axis, bad value, unpinned axis) is the client's to fix.
@@ -262,69 +271,102 @@ json heatmap_json(Store& store, const Params& params) {
       throw ApiError(400, api_wording(e.what()));
     }
   }
-  const AxisField& fx = field_or_400(spec, x.empty() ? spec.axes[0].fields[0].column : x, "x");
-  const AxisField& fy = field_or_400(spec, y.empty() ? spec.axes[1].fields[0].column : y, "y");
+  return std::nullopt;
+}
+
+// The heatmap's axes, each with its values in drawing order, and the pinned values.
+struct HeatmapAxes {
+  const AxisField* x = nullptr;
+  const AxisField* y = nullptr;
+  std::vector<Value> xs, ys;
   std::vector<std::pair<const AxisField*, Value>> pins;
-  for (const auto& [name, text] : fixed) {
+};
+
+HeatmapAxes heatmap_axes(const Spec& spec, const HeatmapRequest& r) {
+  HeatmapAxes a;
+  a.x = &field_or_400(spec, r.x.empty() ? spec.axes[0].fields[0].column : r.x, "x");
+  a.y = &field_or_400(spec, r.y.empty() ? spec.axes[1].fields[0].column : r.y, "y");
+  for (const auto& [name, text] : r.fixed) {
     const AxisField& f = field_or_400(spec, name, "fix");
-    pins.emplace_back(&f, value_on(f, text, "fix=" + name));
+    a.pins.emplace_back(&f, value_on(f, text, "fix=" + name));
   }
-  std::vector<Value> xs = fx.values, ys = fy.values;
-  std::sort(xs.begin(), xs.end());
-  std::sort(ys.begin(), ys.end());
+  a.xs = a.x->values;
+  a.ys = a.y->values;
+  std::sort(a.xs.begin(), a.xs.end());
+  std::sort(a.ys.begin(), a.ys.end());
+  return a;
+}
+
+// The index of `v` in `values`, or -1.
+int index_of(const std::vector<Value>& values, const json& v, FieldKind kind) {
+  int found = -1;
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (v == values[i].to_json(kind)) found = static_cast<int>(i);
+  }
+  return found;
+}
+
+// Every cell of the slice with its `query cells` statistics and its place in the grid; adds
+// the cells' results to `results`.
+json heatmap_cells_json(Store& store, const Heatmap& h, const HeatmapAxes& a, int64_t& results) {
+  const Table table = query_cells(store);
+  const size_t cx = column_index(table, a.x->column), cy = column_index(table, a.y->column);
+  const size_t cn = column_index(table, "n");
+  json cells = json::array();
+  for (const auto& row : table.rows) {
+    bool in_slice = true;
+    for (const auto& [f, v] : a.pins) {
+      if (row[column_index(table, f->column)] != v.to_json(f->kind)) in_slice = false;
+    }
+    if (!in_slice) continue;
+    const int ix = index_of(a.xs, row[cx], a.x->kind), iy = index_of(a.ys, row[cy], a.y->kind);
+    if (ix < 0 || iy < 0) continue;
+    const auto ln = h.ln_cost[static_cast<size_t>(iy)][static_cast<size_t>(ix)];
+    if (h.n[static_cast<size_t>(iy)][static_cast<size_t>(ix)] != row[cn].get<int64_t>()) {
+      throw std::runtime_error("the heatmap and the cell table disagree on a cell's n.");
+    }
+    json cell = stats_json(table, row);
+    cell["ix"] = ix;
+    cell["iy"] = iy;
+    cell["ln_mean_cost"] = ln ? json(*ln) : json(nullptr);
+    results += row[cn].get<int64_t>();
+    cells.push_back(std::move(cell));
+  }
+  return cells;
+}
+
+}  // namespace
+
+json heatmap_json(Store& store, const Params& params) {
+  const HeatmapRequest request = heatmap_request(params);
+  const Spec& spec = store.spec();
+  ReadSnapshot snapshot(store);  // the grid and the statistics from the same commits
+  const std::optional<Heatmap> h = heatmap_or_empty(store, request);
+  const HeatmapAxes a = heatmap_axes(spec, request);
   json out;
-  out["x"] = {{"column", fx.column}, {"field", fx.field}, {"values", values_json(fx, xs)}};
-  out["y"] = {{"column", fy.column}, {"field", fy.field}, {"values", values_json(fy, ys)}};
+  out["x"] = {{"column", a.x->column}, {"field", a.x->field}, {"values", values_json(*a.x, a.xs)}};
+  out["y"] = {{"column", a.y->column}, {"field", a.y->field}, {"values", values_json(*a.y, a.ys)}};
   json pinned = json::object();
-  for (const auto& [f, v] : pins) pinned[f->column] = v.to_json(f->kind);
+  for (const auto& [f, v] : a.pins) pinned[f->column] = v.to_json(f->kind);
   out["fixed"] = pinned;
-  const bool paper_grid =
-      (fx.column == "vl2" && fy.column == "vr2") || (fx.column == "vr2" && fy.column == "vl2");
-  out["diagonal"] = paper_grid;
+  out["diagonal"] = (a.x->column == "vl2" && a.y->column == "vr2") ||
+                    (a.x->column == "vr2" && a.y->column == "vl2");
   json colours = json::array();
   for (int i = 0; i < 10; ++i) colours.push_back(hex_colour(viridis(i / 9.0)));
   out["colours"] = std::move(colours);
-  json cells = json::array();
   int64_t results = 0;
   if (h) {
-    const Table table = query_cells(store);
-    const size_t cx = column_index(table, fx.column), cy = column_index(table, fy.column);
-    const size_t cn = column_index(table, "n");
-    for (const auto& row : table.rows) {
-      bool in_slice = true;
-      for (const auto& [f, v] : pins) {
-        if (row[column_index(table, f->column)] != v.to_json(f->kind)) in_slice = false;
-      }
-      if (!in_slice) continue;
-      int ix = -1, iy = -1;
-      for (size_t i = 0; i < xs.size(); ++i) {
-        if (row[cx] == xs[i].to_json(fx.kind)) ix = static_cast<int>(i);
-      }
-      for (size_t i = 0; i < ys.size(); ++i) {
-        if (row[cy] == ys[i].to_json(fy.kind)) iy = static_cast<int>(i);
-      }
-      if (ix < 0 || iy < 0) continue;
-      const auto ln = h->ln_cost[static_cast<size_t>(iy)][static_cast<size_t>(ix)];
-      if (h->n[static_cast<size_t>(iy)][static_cast<size_t>(ix)] != row[cn].get<int64_t>()) {
-        throw std::runtime_error("the heatmap and the cell table disagree on a cell's n.");
-      }
-      json cell = stats_json(table, row);
-      cell["ix"] = ix;
-      cell["iy"] = iy;
-      cell["ln_mean_cost"] = ln ? json(*ln) : json(nullptr);
-      results += row[cn].get<int64_t>();
-      cells.push_back(std::move(cell));
-    }
+    out["cells"] = heatmap_cells_json(store, *h, a, results);
     const auto [lo, hi] = ln_cost_range(*h);
     out["ln_range"] = {lo, hi};
     out["title"] = h->title;
     out["best"] = h->best_x >= 0 ? json{{"ix", h->best_x}, {"iy", h->best_y}} : json(nullptr);
   } else {
+    out["cells"] = json::array();
     out["ln_range"] = {0.0, 1.0};
     out["title"] = spec.name + ": ln(mean cost), no results yet";
     out["best"] = nullptr;
   }
-  out["cells"] = std::move(cells);
   out["results"] = results;
   return out;
 }

@@ -222,6 +222,10 @@ int Sensor::sense_one_all(const Query& q, std::span<const Disc> bollards,
 // only robots whose w lies in the interval are tested. Every unseen candidate lies in a later
 // slab, at an along no smaller than that slab's lower bound: the walk stops once both pixels
 // hold a disc nearer than that, or at the arena's edge.
+// One function on purpose (about 100 lines): it is the sensor's hot loop, and the slab bounds,
+// the early stop and the SSE2 and scalar candidate loops share a dozen running values that a
+// split would pass by reference through calls in the innermost loop. Its readings equal the
+// oracle engine's (sense_one_all) in tests/sim/sensor_test.cpp and tests/sim/oracle_test.cpp.
 int Sensor::sense_one_slabs(const Query& q, std::span<const Disc> bollards,
                             Counters& counters) const {
   PixelHit right, left;

@@ -7,32 +7,16 @@ const char* column_type(FieldKind kind) {
   return kind == FieldKind::real ? "REAL" : "INTEGER";
 }
 
-}  // namespace
-
-std::string quote_ident(const std::string& name) {
-  return "\"" + name + "\"";
-}
-
-std::string schema_sql(const Spec& spec) {
-  std::string axis_columns, axis_select, space_columns;
-  for (const AxisField* f : spec.fields()) {
-    axis_columns += "  " + quote_ident(f->column) + " " + column_type(f->kind) + " NOT NULL,\n";
-    axis_select += "j." + quote_ident(f->column) + ", ";
-    space_columns += "  " + quote_ident(f->column) + " REAL NOT NULL,\n";
-  }
-  // A method search's jobs belong to a batch and a candidate; the strategy's state after every
-  // completed batch is kept, so that a restarted coordinator resumes from it.
-  std::string method_tables;
-  if (spec.adaptive()) {
-    axis_columns +=
-        "  batch INTEGER NOT NULL,\n  candidate INTEGER NOT NULL REFERENCES candidates(id),\n";
-    axis_select += "j.batch, j.candidate, ";
-    method_tables = R"(CREATE TABLE candidates (
+// A method search's tables: its candidates (one column per space field) and the strategy's
+// state after every completed batch, kept so that a restarted coordinator resumes from it.
+std::string method_tables_sql(const std::string& space_columns) {
+  return R"(CREATE TABLE candidates (
   id INTEGER PRIMARY KEY,
   batch INTEGER NOT NULL,
   generation INTEGER NOT NULL,
   phase TEXT NOT NULL,
-)" + space_columns + R"(  added_by_run INTEGER NOT NULL REFERENCES provenance(id)
+)" + space_columns +
+         R"(  added_by_run INTEGER NOT NULL REFERENCES provenance(id)
 );
 CREATE TABLE strategy_states (
   step INTEGER PRIMARY KEY,
@@ -46,8 +30,10 @@ CREATE TABLE strategy_states (
   run_id INTEGER NOT NULL REFERENCES provenance(id)
 );
 )";
-  }
-  return method_tables + R"(
+}
+
+// The search, the runs that wrote it, and the start of the jobs table (its axis columns follow).
+constexpr const char* kSearchTablesSql = R"(
 CREATE TABLE searches (
   id INTEGER PRIMARY KEY CHECK (id = 1),
   name TEXT NOT NULL,
@@ -79,8 +65,11 @@ CREATE TABLE provenance (
 CREATE TABLE jobs (
   id INTEGER PRIMARY KEY,
   key TEXT NOT NULL UNIQUE,
-)" + axis_columns +
-         R"(  seed INTEGER NOT NULL,
+)";
+
+// The rest of the jobs table after its axis columns, then results, series and workers, and the
+// start of the job_results view (its axis columns follow).
+constexpr const char* kResultTablesSql = R"(  seed INTEGER NOT NULL,
   state TEXT NOT NULL DEFAULT 'pending'
     CHECK (state IN ('pending', 'leased', 'done', 'failed')),
   attempts INTEGER NOT NULL DEFAULT 0,
@@ -127,11 +116,37 @@ CREATE TABLE workers (
   last_seen REAL NOT NULL
 );
 CREATE VIEW job_results AS
-  SELECT j.id AS job_id, )" +
-         axis_select + R"(j.seed, r.cost, r.d, r.u, r.pc, r.groups_json, r.steps,
+  SELECT j.id AS job_id, )";
+
+constexpr const char* kViewTailSql = R"(j.seed, r.cost, r.d, r.u, r.pc, r.groups_json, r.steps,
          r.wall_seconds, r.worker, r.worker_host, r.sim_version, r.committed_at
   FROM jobs j JOIN results r ON r.job_id = j.id;
 )";
+
+}  // namespace
+
+std::string quote_ident(const std::string& name) {
+  return "\"" + name + "\"";
+}
+
+// The text of every table, index and view of a new store; docs/schema.md describes each column.
+std::string schema_sql(const Spec& spec) {
+  std::string axis_columns, axis_select, space_columns;
+  for (const AxisField* f : spec.fields()) {
+    axis_columns += "  " + quote_ident(f->column) + " " + column_type(f->kind) + " NOT NULL,\n";
+    axis_select += "j." + quote_ident(f->column) + ", ";
+    space_columns += "  " + quote_ident(f->column) + " REAL NOT NULL,\n";
+  }
+  // A method search's jobs belong to a batch and a candidate.
+  std::string method_tables;
+  if (spec.adaptive()) {
+    axis_columns +=
+        "  batch INTEGER NOT NULL,\n  candidate INTEGER NOT NULL REFERENCES candidates(id),\n";
+    axis_select += "j.batch, j.candidate, ";
+    method_tables = method_tables_sql(space_columns);
+  }
+  return method_tables + kSearchTablesSql + axis_columns + kResultTablesSql + axis_select +
+         kViewTailSql;
 }
 
 void bind_axis_value(Statement& s, int i, const Value& v, FieldKind kind) {
