@@ -55,9 +55,11 @@ int run_coordinator(CoordinatorFlags& f) {
   if (curve) zap.emplace(context, allowed, std::cerr);
   zmq::socket_t router = coordinator::listen(context, f.options.bind, keys ? &*keys : nullptr);
   install_stop_signals();
-  Store store = open_search(f.search.db, spec, "swarmgrid coordinator", std::cerr);
-  // The bound endpoint, with the port libzmq chose when the bind asked for any (`*`).
-  std::cerr << "coordinator: listening on " << coordinator::bound_endpoint(router)
+  // The bound endpoint, with the port libzmq chose when the bind asked for any (`*`): logged,
+  // and kept in the run's provenance row for `swarmgrid status`.
+  const std::string bound = coordinator::bound_endpoint(router);
+  Store store = open_search(f.search.db, spec, "swarmgrid coordinator", bound, std::cerr);
+  std::cerr << "coordinator: listening on " << bound
             << (curve ? " with CURVE, " + std::to_string(allowed.size()) + " allowed key(s)"
                       : std::string())
             << std::endl;

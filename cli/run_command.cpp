@@ -33,7 +33,7 @@ int run_run(RunFlags& f) {
   const std::string endpoint = "inproc://swarmgrid-run-" + std::to_string(::getpid());
   zmq::socket_t router = coordinator::listen(context, endpoint);
   install_stop_signals();
-  Store store = open_search(f.search.db, spec, "swarmgrid run", std::cerr);
+  Store store = open_search(f.search.db, spec, "swarmgrid run", endpoint, std::cerr);
 
   f.coordinator.bind = endpoint;
   f.worker.endpoint = endpoint;

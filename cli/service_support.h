@@ -131,13 +131,14 @@ inline Spec load_search_spec(const std::string& preset, const std::string& spec_
   return preset.empty() ? load_spec_file(spec_file) : load_preset(preset);
 }
 
-// Creates, resumes or extends the search in `db`, and says which on `log`.
+// Creates, resumes or extends the search in `db`, and says which on `log`. `endpoint` is the
+// one the coordinator's socket bound, recorded in this run's provenance row.
 inline Store open_search(const std::string& db, const Spec& spec, const std::string& command,
-                         std::ostream& log) {
+                         const std::string& endpoint, std::ostream& log) {
   OpenReport report;
-  Store store = Store::open_for_spec(
-      db, spec, current_provenance(proto::kProtocolVersion, own_command_line(command)), {},
-      &report);
+  Provenance provenance = current_provenance(proto::kProtocolVersion, own_command_line(command));
+  provenance.endpoint = endpoint;
+  Store store = Store::open_for_spec(db, spec, provenance, {}, &report);
   const Counts counts = store.counts();
   log << "coordinator: ";
   switch (report.kind) {

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cli/commands.h"
 #include "common/text.h"
@@ -12,6 +13,28 @@
 
 namespace swarmgrid::cli {
 namespace {
+
+// Where the coordinator of the search listens, when one is running: the last run's row holds
+// the endpoint it bound, and the file lock (with the row not yet ended) says it is alive; a
+// lock held by a writer whose row has ended is a `retry`, not a coordinator.
+std::string coordinator_line(Store& store, bool writer_live) {
+  static const std::string kUnrecorded =
+      "is not recorded (swarmgrid records it from store schema version 2 on)";
+  const std::vector<RunRow> runs = store.runs();
+  if (runs.empty()) return "coordinator: none has run on this file\n";
+  const RunRow& last = runs.back();
+  const std::string where = "on " + last.host + " (pid " + std::to_string(last.pid) + ")";
+  if (writer_live && !last.ended_at) {
+    return "coordinator: running " + where + " since " + utc_text(last.started_at) +
+           (last.endpoint ? ", listening on " + *last.endpoint : "; its endpoint " + kUnrecorded) +
+           "\n";
+  }
+  const std::string ended =
+      last.ended_at ? "ended " + utc_text(*last.ended_at) : "stopped without recording its end";
+  return "coordinator: not running; the last run " + where + " " + ended +
+         (last.endpoint ? " and listened on " + *last.endpoint : "; its endpoint " + kUnrecorded) +
+         "\n";
+}
 
 int run_status(const std::string& path) {
   Store store = Store::open_existing(path, false);
@@ -35,6 +58,7 @@ int run_status(const std::string& path) {
             << (live || c.leased == 0 ? " running"
                                       : " leased by a coordinator that is no longer running")
             << ", " << c.pending << " pending\n";
+  std::cout << coordinator_line(store, live);
   const int64_t left = c.pending + c.leased;
   if (left == 0) {
     std::cout << "progress: finished"

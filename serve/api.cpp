@@ -217,7 +217,8 @@ json overview_json(Store& store, double now, const WorkerTally& tally) {
                     {"host", p.host},
                     {"pid", p.pid},
                     {"jobs_added", p.jobs_added},
-                    {"requeued", p.requeued}});
+                    {"requeued", p.requeued},
+                    {"endpoint", p.endpoint ? json(*p.endpoint) : json(nullptr)}});
   }
   out["provenance"] = std::move(runs);
   json failed = json::array();

@@ -226,8 +226,8 @@ std::vector<RunRow> Store::runs() {
   std::vector<RunRow> out;
   Statement q(db_,
               "SELECT p.started_at, p.ended_at, (SELECT MAX(committed_at) FROM results r WHERE "
-              "r.run_id = p.id), p.compiler, p.cxx_flags, p.command_line FROM provenance p ORDER "
-              "BY p.id");
+              "r.run_id = p.id), p.compiler, p.cxx_flags, p.command_line, p.host, p.pid, " +
+                  endpoint_column("p") + " FROM provenance p ORDER BY p.id");
   while (q.step()) {
     RunRow r;
     r.started_at = q.col_double(0);
@@ -236,9 +236,16 @@ std::vector<RunRow> Store::runs() {
     r.compiler = q.col_text(3);
     r.cxx_flags = q.col_text(4);
     r.command_line = q.col_text(5);
+    r.host = q.col_text(6);
+    r.pid = q.col_int(7);
+    if (!q.col_null(8)) r.endpoint = q.col_text(8);
     out.push_back(std::move(r));
   }
   return out;
+}
+
+std::string Store::endpoint_column(const std::string& table_alias) const {
+  return schema_version_ >= 2 ? table_alias + ".endpoint" : std::string("NULL");
 }
 
 double Store::simulated_seconds() {

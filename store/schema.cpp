@@ -1,5 +1,7 @@
 #include "store/schema.h"
 
+#include "store/format.h"
+
 namespace swarmgrid::store_sql {
 namespace {
 
@@ -60,7 +62,8 @@ CREATE TABLE provenance (
   host TEXT NOT NULL,
   pid INTEGER NOT NULL,
   jobs_added INTEGER NOT NULL,
-  requeued INTEGER NOT NULL
+  requeued INTEGER NOT NULL,
+  endpoint TEXT
 );
 CREATE TABLE jobs (
   id INTEGER PRIMARY KEY,
@@ -174,6 +177,15 @@ Value axis_value(const Statement& s, int i, FieldKind kind) {
 void use_wal(sqlite3* db) {
   exec(db, "PRAGMA journal_mode = WAL");
   exec(db, "PRAGMA synchronous = NORMAL");
+}
+
+void migrate_schema(sqlite3* db, int64_t version) {
+  if (version >= kStoreSchemaVersion) return;
+  Transaction tx(db);
+  // 1 → 2: the endpoint each coordinator run bound (NULL for the runs before).
+  if (version < 2) exec(db, "ALTER TABLE provenance ADD COLUMN endpoint TEXT");
+  exec(db, "PRAGMA user_version = " + std::to_string(kStoreSchemaVersion));
+  tx.commit();
 }
 
 }  // namespace swarmgrid::store_sql

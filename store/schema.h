@@ -1,8 +1,11 @@
 #pragma once
 
-// The store's file format, version 1 (kStoreSchemaVersion): the tables, how axis values are
-// stored in them, and the connection settings. docs/schema.md documents every column for
-// people reading a store with other tools; keep the two in step.
+// The store's file format, version 2 (kStoreSchemaVersion): the tables, how axis values are
+// stored in them, the connection settings, and the migration of older files. docs/schema.md
+// documents every column for people reading a store with other tools; keep the two in step.
+//
+// Versions: 1, the first; 2 adds provenance.endpoint. A reader opens both as they are; a
+// writer brings a version-1 file to version 2 when it opens it (migrate_schema).
 
 #include <string>
 
@@ -20,7 +23,9 @@ std::string quote_ident(const std::string& name);
 //               updated_at, and finished_at (NULL while jobs are pending or leased).
 //   provenance  one row per coordinator run: event (create, resume, extend), start and end
 //               times (ended_at NULL for a killed run), release, versions, compiler, flags,
-//               command line, host, pid, and how many jobs it added and requeued.
+//               command line, host, pid, how many jobs it added and requeued, and the
+//               endpoint it bound (ZMQ_LAST_ENDPOINT; NULL when it served none, or in runs
+//               made before version 2).
 //   jobs        one row per (cell, seed): id (stable), key (the job identity, spec/jobs.cpp),
 //               one column per swept field (see bind_axis_value), seed, state (pending, leased,
 //               done, failed), attempts, lease_holder, leased_at, the last error, added_by_run.
@@ -35,8 +40,8 @@ std::string quote_ident(const std::string& name);
 //   candidates       one row per candidate: id, batch, generation, phase, its space values.
 //   strategy_states  the strategy after every completed batch: step, its batch's first_job and
 //                    jobs, finished, simulations_used, best_candidate, state_json.
-// Times are Unix seconds (REAL). The statement is one text, table by table, so that it reads
-// as the schema itself; that is why it is longer than a function should be.
+// Times are Unix seconds (REAL). The text is written table by table, so that it reads as the
+// schema itself.
 std::string schema_sql(const Spec& spec);
 
 // Axis values in jobs columns: a real field as the double nearest its exact decimal (REAL), an
@@ -47,6 +52,10 @@ Value axis_value(const Statement& s, int i, FieldKind kind);
 // The settings of a writing connection: WAL (readers never block the writer) and
 // synchronous = NORMAL (every commit atomic; a power cut may lose the last commits only).
 void use_wal(sqlite3* db);
+
+// Brings a file of schema `version` (older than kStoreSchemaVersion) to the current version,
+// in one transaction: all of it or, on any failure, none. Nothing to do for a current file.
+void migrate_schema(sqlite3* db, int64_t version);
 
 // Every leased job back to pending (the lease holder is gone).
 inline constexpr const char* kRequeueLeasedSql =

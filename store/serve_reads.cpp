@@ -13,6 +13,9 @@ using namespace store_sql;
 // The connection of a Store, for the reads below (Store names this struct a friend).
 struct DashboardReads {
   static sqlite3* db(Store& store) { return store.db_; }
+  static std::string endpoint_column(const Store& store) {
+    return store.endpoint_column("provenance");
+  }
 };
 
 namespace {
@@ -89,8 +92,8 @@ std::vector<ProvenanceRow> provenance_rows(Store& store) {
   Statement q(
       db_of(store),
       "SELECT id, event, started_at, ended_at, swarmgrid_release, sim_version, "
-      "protocol_version, compiler, cxx_flags, command_line, host, pid, jobs_added, requeued "
-      "FROM provenance ORDER BY id");
+      "protocol_version, compiler, cxx_flags, command_line, host, pid, jobs_added, requeued, " +
+          DashboardReads::endpoint_column(store) + " FROM provenance ORDER BY id");
   while (q.step()) {
     ProvenanceRow p;
     p.id = q.col_int(0);
@@ -107,6 +110,7 @@ std::vector<ProvenanceRow> provenance_rows(Store& store) {
     p.pid = q.col_int(11);
     p.jobs_added = q.col_int(12);
     p.requeued = q.col_int(13);
+    if (!q.col_null(14)) p.endpoint = q.col_text(14);
     out.push_back(std::move(p));
   }
   return out;

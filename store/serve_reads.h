@@ -55,6 +55,7 @@ struct ProvenanceRow {
   std::string release, compiler, cxx_flags, command_line, host;
   int sim_version = 0, protocol_version = 0;
   int64_t pid = 0, jobs_added = 0, requeued = 0;
+  std::optional<std::string> endpoint;  // what the coordinator bound; unset when unknown
 };
 std::vector<ProvenanceRow> provenance_rows(Store& store);
 

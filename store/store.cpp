@@ -177,6 +177,19 @@ void remove_readers_side_files(const std::string& path) {
   ::close(fd);
 }
 
+// migrate_schema with a sentence: a file that cannot be brought up to date is left as it was.
+void migrate_or_refuse(sqlite3* db, const std::string& path, int64_t version) {
+  try {
+    migrate_schema(db, version);
+  } catch (const std::runtime_error& e) {
+    std::string reason = e.what();
+    if (!reason.empty() && reason.back() == '.') reason.pop_back();
+    refuse(path + " could not be brought from store schema version " + std::to_string(version) +
+           " to " + std::to_string(kStoreSchemaVersion) + " (" + reason +
+           "); the file is left as it was.");
+  }
+}
+
 void refuse_unstorable_seeds(const Spec& spec) {
   for (uint64_t seed : spec.seeds) {
     if (seed > static_cast<uint64_t>(INT64_MAX))
@@ -279,7 +292,14 @@ struct StoreAccess {
     }
     if (version < 1)
       refuse(path + " has an unknown store schema version " + std::to_string(version) + ".");
-    if (writable) use_wal(s.db_);
+    // A writer brings an older file up to date, before anything else changes it (a failed
+    // migration leaves the file as it was); a reader reads it as it is.
+    if (writable) {
+      migrate_or_refuse(s.db_, path, version);
+      version = kStoreSchemaVersion;
+      use_wal(s.db_);
+    }
+    s.schema_version_ = version;
     exec(s.db_, "PRAGMA foreign_keys = ON");
     return true;
   }
@@ -360,10 +380,16 @@ struct StoreAccess {
     Statement ins(db,
                   "INSERT INTO provenance (event, started_at, swarmgrid_release, sim_version, "
                   "protocol_version, compiler, cxx_flags, command_line, host, pid, jobs_added, "
-                  "requeued) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, 0, 0)");
+                  "requeued, endpoint) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, 0, 0, "
+                  "?11)");
     ins.bind(1, std::string(event)).bind(2, now).bind(3, p.release).bind(4, p.sim_version);
     ins.bind(5, p.protocol_version).bind(6, p.compiler).bind(7, p.cxx_flags);
     ins.bind(8, p.command_line).bind(9, p.host).bind(10, p.pid);
+    if (p.endpoint.empty()) {
+      ins.bind_null(11);
+    } else {
+      ins.bind(11, p.endpoint);
+    }
     ins.run();
     return sqlite3_last_insert_rowid(db);
   }
@@ -412,6 +438,7 @@ struct StoreAccess {
     exec(s.db_, schema_sql(spec));
     exec(s.db_, "PRAGMA application_id = " + std::to_string(kStoreApplicationId));
     exec(s.db_, "PRAGMA user_version = " + std::to_string(kStoreSchemaVersion));
+    s.schema_version_ = kStoreSchemaVersion;
     s.run_id_ = insert_provenance(s.db_, provenance, "create", now);
     Statement ins(s.db_,
                   "INSERT INTO searches (id, name, spec_json, jobs, sim_version, protocol_version, "
@@ -579,6 +606,7 @@ Store& Store::operator=(Store&& o) noexcept {
     writable_ = o.writable_;
     reader_made_side_files_ = std::exchange(o.reader_made_side_files_, false);
     run_id_ = std::exchange(o.run_id_, 0);
+    schema_version_ = o.schema_version_;
   }
   return *this;
 }

@@ -23,6 +23,7 @@
 
 #include "sim/run.h"
 #include "spec/spec.h"
+#include "store/format.h"
 
 struct sqlite3;
 
@@ -31,9 +32,6 @@ struct HotStatements;
 }
 
 namespace swarmgrid {
-
-inline constexpr int kStoreSchemaVersion = 1;               // PRAGMA user_version
-inline constexpr int32_t kStoreApplicationId = 0x53475244;  // PRAGMA application_id, "SGRD"
 
 // What the coordinator records about itself for each run (one provenance row per open).
 struct Provenance {
@@ -45,6 +43,7 @@ struct Provenance {
   std::string command_line;
   std::string host;
   int64_t pid = 0;
+  std::string endpoint;  // what the coordinator bound (ZMQ_LAST_ENDPOINT); empty: none
 };
 // build_info(), sim::kSimVersion, gethostname() and getpid() filled in.
 Provenance current_provenance(int protocol_version, std::string command_line);
@@ -237,9 +236,12 @@ struct ConvergenceStep {
 // One coordinator run (provenance row).
 struct RunRow {
   double started_at = 0;
-  std::optional<double> ended_at;        // unset for a run that was killed
+  std::optional<double> ended_at;        // unset for a run that was killed (or still running)
   std::optional<double> last_commit_at;  // its last committed result, if any
   std::string compiler, cxx_flags, command_line;
+  std::string host;
+  int64_t pid = 0;
+  std::optional<std::string> endpoint;  // unset before schema version 2 or when none was bound
 };
 
 // The final metrics of one result.
@@ -363,6 +365,9 @@ class Store {
   bool writable_ = false;
   bool reader_made_side_files_ = false;  // read-only, and no -wal/-shm existed at open
   int64_t run_id_ = 0;
+  int64_t schema_version_ = 0;  // PRAGMA user_version as opened (a writer migrates to current)
+  // The provenance endpoint column in a SELECT, or NULL in a file older than version 2.
+  std::string endpoint_column(const std::string& table_alias) const;
 };
 
 // The job key of a method search: "candidate=C;" and the job_key of its values and seed (two

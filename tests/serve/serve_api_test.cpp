@@ -198,6 +198,10 @@ TEST_F(ServeApi, OverviewHasCountsWorkersProvenanceAndFailures) {
   ASSERT_EQ(o["provenance"].size(), 1u);
   EXPECT_EQ(o["provenance"][0]["event"], "create");
   EXPECT_EQ(o["provenance"][0]["jobs_added"], kJobs);
+  // `swarmgrid run` binds its in-process endpoint and records it.
+  ASSERT_TRUE(o["provenance"][0]["endpoint"].is_string()) << o["provenance"][0];
+  EXPECT_EQ(o["provenance"][0]["endpoint"].get<std::string>().rfind("inproc://swarmgrid-run-", 0),
+            0u);
   EXPECT_EQ(o["failed"]["total"], 1);
   ASSERT_EQ(o["failed"]["jobs"].size(), 1u);
   EXPECT_EQ(o["failed"]["jobs"][0]["id"], 35);

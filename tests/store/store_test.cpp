@@ -357,7 +357,7 @@ TEST(Store, Refusals) {
   }
   const std::string future_before = file_bytes(future);
   const std::string why = open(future);
-  EXPECT_NE(why.find("schema version 99, newer than this swarmgrid's (1)"), std::string::npos)
+  EXPECT_NE(why.find("schema version 99, newer than this swarmgrid's (2)"), std::string::npos)
       << why;
   EXPECT_EQ(file_bytes(future), future_before);
 
@@ -427,6 +427,122 @@ TEST(Store, ProvenanceAndStatusFacts) {
   EXPECT_EQ(workers[0].id, "host:1");
   EXPECT_GT(workers[0].last_seen, 0);
   EXPECT_GE(store.recent_rate(), 0);
+}
+
+// The endpoint a coordinator bound is kept in its run's provenance row.
+TEST(Store, ProvenanceKeepsTheBoundEndpoint) {
+  TempDir dir;
+  const std::string path = dir.file("s.db");
+  Provenance p = test::test_provenance();
+  p.endpoint = "tcp://127.0.0.1:41234";
+  { Store store = Store::open_for_spec(path, load_preset("test-tiny"), p); }
+  { Store store = Store::open_for_spec(path, load_preset("test-tiny"), test::test_provenance()); }
+  Store store = Store::open_existing(path, false);
+  const std::vector<RunRow> runs = store.runs();
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].endpoint, "tcp://127.0.0.1:41234");
+  EXPECT_FALSE(runs[1].endpoint) << "a run that bound nothing records NULL";
+  EXPECT_EQ(runs[0].pid, p.pid);
+  test::SqlFile sql(path);
+  EXPECT_EQ(scalar(sql.get(), "SELECT COUNT(*) FROM provenance WHERE endpoint IS NULL"), 1);
+}
+
+// Files of schema version 1 (no provenance.endpoint): every read-only open reads them as they
+// are, byte for byte untouched; a writable open adds the column, all of it or nothing.
+TEST(Store, VersionOneFilesReadAsTheyAreAndMigrateOnAWritableOpen) {
+  TempDir dir;
+  const std::string path = dir.file("old.db");
+  {
+    Store store = Store::open_for_spec(path, load_preset("test-tiny"), test::test_provenance());
+    test::fill(store);
+  }
+  {
+    test::SqlFile sql(path, true);
+    ASSERT_EQ(sqlite3_exec(sql.get(),
+                           "ALTER TABLE provenance DROP COLUMN endpoint; PRAGMA user_version = 1; "
+                           "PRAGMA journal_mode = DELETE",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK);
+  }
+  const std::string before = file_bytes(path);
+  {
+    Store store = Store::open_existing(path, false);
+    EXPECT_EQ(store.counts().done, 8);
+    const std::vector<RunRow> runs = store.runs();
+    ASSERT_EQ(runs.size(), 1u);
+    EXPECT_FALSE(runs[0].endpoint);
+    EXPECT_EQ(store.search_info().name, "test-tiny");
+  }
+  EXPECT_EQ(file_bytes(path), before) << "a reader never modifies an old file";
+  EXPECT_FALSE(std::filesystem::exists(path + "-wal"));
+
+  // A half-done migration is none: a file claiming version 1 that has the column already makes
+  // the ALTER fail, and the file is left exactly as it was.
+  const std::string odd = dir.file("odd.db");
+  std::filesystem::copy_file(path, odd);
+  {
+    test::SqlFile sql(odd, true);
+    ASSERT_EQ(sqlite3_exec(sql.get(), "ALTER TABLE provenance ADD COLUMN endpoint TEXT", nullptr,
+                           nullptr, nullptr),
+              SQLITE_OK);
+  }
+  const std::string odd_before = file_bytes(odd);
+  const std::string why = refusal([&] { (void)Store::open_existing(odd, true); });
+  EXPECT_NE(why.find("could not be brought from store schema version 1 to 2"), std::string::npos)
+      << why;
+  EXPECT_NE(why.find("the file is left as it was."), std::string::npos) << why;
+  EXPECT_EQ(file_bytes(odd), odd_before);
+
+  // A coordinator resuming it: the column is added (NULL for the old run), its own row has it.
+  Provenance p = test::test_provenance();
+  p.endpoint = "ipc:///tmp/resumed.sock";
+  {
+    Store store = Store::open_for_spec(path, load_preset("test-tiny"), p);
+    EXPECT_EQ(store.counts().done, 8);
+  }
+  test::SqlFile sql(path);
+  EXPECT_EQ(scalar(sql.get(), "PRAGMA user_version"), kStoreSchemaVersion);
+  EXPECT_EQ(scalar(sql.get(), "SELECT COUNT(*) FROM results"), 8);
+  Store store = Store::open_existing(path, false);
+  const std::vector<RunRow> runs = store.runs();
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_FALSE(runs[0].endpoint);
+  EXPECT_EQ(runs[1].endpoint, "ipc:///tmp/resumed.sock");
+}
+
+// The committed databases are version-1 files: read-only opens leave a copy's bytes alone, and
+// a coordinator resuming the copy migrates it with every result kept.
+TEST(Store, ACommittedDatabaseReadsUntouchedAndMigrates) {
+  TempDir dir;
+  const std::string path = dir.file("paper-validation.db");
+  std::filesystem::copy_file(
+      std::filesystem::path(SWARMGRID_SOURCE_DIR) / "docs/results/paper-validation.db", path);
+  int64_t results = 0;
+  {
+    test::SqlFile sql(path);
+    ASSERT_EQ(scalar(sql.get(), "PRAGMA user_version"), 1);
+    results = scalar(sql.get(), "SELECT COUNT(*) FROM results");
+  }
+  ASSERT_GT(results, 0);
+  const std::string before = file_bytes(path);
+  Spec spec;
+  {
+    Store store = Store::open_existing(path, false);
+    EXPECT_EQ(store.counts().done, results);
+    for (const RunRow& run : store.runs()) EXPECT_FALSE(run.endpoint);
+    spec = store.spec();
+  }
+  EXPECT_EQ(file_bytes(path), before);
+  Provenance p = test::test_provenance();
+  p.endpoint = "tcp://127.0.0.1:5555";
+  { Store store = Store::open_for_spec(path, spec, p); }
+  test::SqlFile sql(path);
+  EXPECT_EQ(scalar(sql.get(), "PRAGMA user_version"), kStoreSchemaVersion);
+  EXPECT_EQ(scalar(sql.get(), "SELECT COUNT(*) FROM results"), results);
+  EXPECT_EQ(scalar(sql.get(),
+                   "SELECT COUNT(*) FROM provenance WHERE endpoint = "
+                   "'tcp://127.0.0.1:5555'"),
+            1);
 }
 
 }  // namespace

@@ -162,6 +162,9 @@ TEST_F(Commands, StatusTellsALiveLeaseFromAStaleOne) {
     const Outcome live = run({"status", "--db", path});
     ASSERT_EQ(live.exit_code, 0) << live.err;
     EXPECT_NE(live.out.find(", 1 running, 7 pending"), std::string::npos) << live.out;
+    // This writer bound no endpoint (a coordinator records the one it bound).
+    EXPECT_NE(live.out.find("coordinator: running on "), std::string::npos) << live.out;
+    EXPECT_NE(live.out.find("; its endpoint is not recorded"), std::string::npos) << live.out;
   }
   const Outcome stale = run({"status", "--db", path});
   ASSERT_EQ(stale.exit_code, 0) << stale.err;
@@ -170,6 +173,28 @@ TEST_F(Commands, StatusTellsALiveLeaseFromAStaleOne) {
       << stale.out;
   EXPECT_NE(stale.out.find("progress: no coordinator running; 8 jobs left"), std::string::npos)
       << stale.out;
+  EXPECT_NE(stale.out.find("coordinator: not running; the last run on "), std::string::npos)
+      << stale.out;
+}
+
+// A file of store schema version 1 (the committed databases): status reads it as it is, says
+// that its runs recorded no endpoint, and leaves it byte for byte.
+TEST_F(Commands, StatusReadsAVersionOneFileUntouched) {
+  const std::string db = dir.file("paper-grid.db");
+  std::filesystem::copy_file(
+      std::filesystem::path(SWARMGRID_SOURCE_DIR) / "docs/results/paper-grid.db", db);
+  const std::string before = test::read_file(db);
+  const Outcome o = run({"status", "--db", db});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_NE(o.out.find("13230 done"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("coordinator: not running; the last run on "), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("; its endpoint is not recorded (swarmgrid records it from store schema "
+                       "version 2 on)\n"),
+            std::string::npos)
+      << o.out;
+  EXPECT_EQ(test::read_file(db), before);
+  EXPECT_FALSE(std::filesystem::exists(db + "-wal"));
+  EXPECT_FALSE(std::filesystem::exists(db + "-shm"));
 }
 
 TEST_F(Commands, ReadCommandsRefuseFilesThatAreNotStores) {

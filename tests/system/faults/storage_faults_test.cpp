@@ -213,7 +213,7 @@ TEST_F(StorageFaults, FutureSchemaVersionIsRefusedUntouched) {
   const auto before = results_of(db);
   {
     SqlFile s(db, true);
-    s.exec("PRAGMA user_version = 2");
+    s.exec("PRAGMA user_version = 3");
   }
   const std::string bytes = read_file(db);
   expect_refused_everywhere(db, "newer swarmgrid", "future schema version");

@@ -80,7 +80,7 @@ TEST(Contract, LocalhostAndIpv6LoopbackEndpointsServeASearch) {
   }
 }
 
-TEST(Contract, AnyPortBindLogsThePortItGot) {
+TEST(Contract, AnyPortBindLogsThePortItGotAndStatusShowsIt) {
   TempDir dir;
   const auto db = dir / "search.db";
   Process coordinator(coordinator_args(db, "tcp://127.0.0.1:*"), dir / "coordinator.log");
@@ -94,9 +94,22 @@ TEST(Contract, AnyPortBindLogsThePortItGot) {
   const int port = std::stoi(m[1]);
   EXPECT_GT(port, 0);
   EXPECT_LE(port, 65535);
-  Process worker(worker_args("tcp://127.0.0.1:" + std::to_string(port), "w"), dir / "worker.log");
+  const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(port);
+  // `status` shows where the live coordinator listens: the real port, not the `*` asked for.
+  const Captured live = run_captured({"status", "--db", db.string()}, dir.path(), 30s);
+  ASSERT_EQ(live.exit_code, 0) << live.err;
+  EXPECT_NE(live.out.find("coordinator: running on "), std::string::npos) << live.out;
+  EXPECT_NE(live.out.find(", listening on " + endpoint + "\n"), std::string::npos) << live.out;
+  Process worker(worker_args(endpoint, "w"), dir / "worker.log");
   EXPECT_EQ(worker.wait(), 0) << worker.log();
   EXPECT_EQ(coordinator.wait(), 0) << coordinator.log();
+  // Once it has stopped, the endpoint is the last run's, and said to be so.
+  const Captured ended = run_captured({"status", "--db", db.string()}, dir.path(), 30s);
+  ASSERT_EQ(ended.exit_code, 0) << ended.err;
+  EXPECT_NE(ended.out.find("coordinator: not running; the last run on "), std::string::npos)
+      << ended.out;
+  EXPECT_NE(ended.out.find(" and listened on " + endpoint + "\n"), std::string::npos) << ended.out;
+  EXPECT_EQ(ended.out.find("listening on"), std::string::npos) << ended.out;
 }
 
 TEST(Contract, InprocEndpointsAreRefusedOutsideRun) {
