@@ -10,6 +10,7 @@
 #include "analysis/heatmap.h"
 #include "render/render.h"
 #include "store/serve_reads.h"
+#include "strategy/strategy.h"
 
 namespace swarmgrid::serve {
 namespace {
@@ -497,6 +498,47 @@ json job_json(Store& store, int64_t id) {
   }
   out["series"] = {{"t", t}, {"d", d}, {"u", u}, {"pc", pc}, {"pc_groups", pcg}};
   return out;
+}
+
+json strategy_json(Store& store, const Params& params) {
+  allow_only(params, {"from", "limit"}, "strategy");
+  const Spec& spec = store.spec();
+  if (!spec.adaptive()) {
+    throw ApiError(404, "search \"" + spec.name +
+                            "\" is a grid search: only a method search has strategy states.");
+  }
+  int64_t from = 0, limit = kStrategyStepsDefault;
+  if (const auto f = params.find("from"); f != params.end()) from = parse_id(f->second, "from");
+  if (const auto l = params.find("limit"); l != params.end()) {
+    limit = parse_id(l->second, "limit");
+    if (limit < 1 || limit > kStrategyStepsMax) {
+      throw ApiError(400, "limit must be 1 to " + std::to_string(kStrategyStepsMax) + ", not " +
+                              l->second + ".");
+    }
+  }
+  ReadSnapshot snapshot(store);  // the count and the rows from the same commits
+  json space = json::array();
+  for (const SpaceField& f : spec.space) {
+    space.push_back(
+        {{"column", f.axis.column}, {"field", f.axis.field}, {"min", f.min}, {"max", f.max}});
+  }
+  json steps = json::array();
+  for (const StrategyStateRow& r : strategy_state_rows(store, from, limit)) {
+    steps.push_back({{"step", r.step},
+                     {"first_job", r.first_job},
+                     {"jobs", r.jobs},
+                     {"finished", r.finished},
+                     {"simulations_used", r.simulations_used},
+                     {"best_candidate", r.best_candidate ? json(*r.best_candidate) : json(nullptr)},
+                     {"created_at", r.created_at},
+                     {"state", strategy::state_summary(r.state)}});
+  }
+  return {{"method", spec.method.value("name", "")},
+          {"space", std::move(space)},
+          {"total", strategy_state_count(store)},
+          {"from", from},
+          {"limit", limit},
+          {"steps", std::move(steps)}};
 }
 
 }  // namespace swarmgrid::serve

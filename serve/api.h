@@ -45,6 +45,14 @@ nlohmann::json cell_json(Store& store, const Params& params, const Table& cells)
 // /api/db/N/job/ID: one job, its scenario, its result and its time series when stored.
 nlohmann::json job_json(Store& store, int64_t id);
 
+// /api/db/N/strategy?from=STEP&limit=K: a method search's strategy after each completed batch
+// (strategy_states), each step's state summarised by strategy::state_summary; at most `limit`
+// steps (default kStrategyStepsDefault, at most kStrategyStepsMax) from step `from` on, and
+// the total. 404 for a grid search.
+inline constexpr int64_t kStrategyStepsDefault = 100;
+inline constexpr int64_t kStrategyStepsMax = 1000;
+nlohmann::json strategy_json(Store& store, const Params& params);
+
 // The job of store id `id`, or ApiError 404.
 const Job& job_or_404(const Store& store, int64_t id);
 // A decimal id from a URL ("12"), or ApiError 400 naming `what`.

@@ -124,6 +124,25 @@ std::shared_ptr<const Table> cells_of(Database& db) {
   return db.cells;
 }
 
+// The body of a request with parameters, cached per request. Only valid requests are kept
+// (a refused one leaves no entry), and at most kMaxCachedQueries of them. Caller holds
+// db.mutex.
+template <typename Compute>
+const std::string& cached_query(Database& db, const std::string& key, const std::string& version,
+                                Compute compute) {
+  auto it = db.by_query.find(key);
+  if (it == db.by_query.end()) {
+    if (db.by_query.size() >= kMaxCachedQueries) db.by_query.clear();
+    it = db.by_query.emplace(key, Cached{}).first;
+  }
+  try {
+    return cached(it->second, version, compute);
+  } catch (...) {
+    if (it->second.version.empty()) db.by_query.erase(it);
+    throw;
+  }
+}
+
 Database& database_of(Dashboard& d, const std::string& text) {
   const int64_t i = parse_id(text, "the database number");
   if (i >= static_cast<int64_t>(d.dbs.size())) {
@@ -190,22 +209,23 @@ void get_heatmap(Dashboard& d, const httplib::Request& req, httplib::Response& r
   std::lock_guard lock(db.mutex);
   refresh(db);
   const std::string version = db.version.results_key();
-  // Only valid requests are kept, and at most kMaxCachedQueries of them.
-  auto it = db.by_query.find(key);
-  if (it == db.by_query.end()) {
-    if (db.by_query.size() >= kMaxCachedQueries) db.by_query.clear();
-    it = db.by_query.emplace(key, Cached{}).first;
-  }
-  try {
-    send_json(res, cached(it->second, version, [&] {
-                json out = heatmap_json(*db.store, params);
-                out["version"] = version;
-                return dump(out);
-              }));
-  } catch (...) {
-    if (it->second.version.empty()) db.by_query.erase(it);
-    throw;
-  }
+  send_json(res, cached_query(db, key, version, [&] {
+              json out = heatmap_json(*db.store, params);
+              out["version"] = version;
+              return dump(out);
+            }));
+}
+
+void get_strategy(Dashboard& d, const httplib::Request& req, httplib::Response& res) {
+  Database& db = database_of(d, req.matches[1]);
+  const Params params = params_of(req);
+  std::string key = "strategy";
+  for (const auto& [k, v] : params) key += "&" + k + "=" + v;
+  std::lock_guard lock(db.mutex);
+  refresh(db);
+  // A step is committed with the jobs of its next batch: the results key covers it.
+  send_json(res, cached_query(db, key, db.version.results_key(),
+                              [&] { return dump(strategy_json(*db.store, params)); }));
 }
 
 void get_cell(Dashboard& d, const httplib::Request& req, httplib::Response& res) {
@@ -316,6 +336,7 @@ void add_api_routes(httplib::Server& server, Dashboard& dashboard) {
   route(R"(/api/db/([^/]+)/best)", get_best);
   route(R"(/api/db/([^/]+)/heatmap)", get_heatmap);
   route(R"(/api/db/([^/]+)/cell)", get_cell);
+  route(R"(/api/db/([^/]+)/strategy)", get_strategy);
   route(R"(/api/db/([^/]+)/job/([^/]+))", get_job);
   route(R"(/api/db/([^/]+)/job/([^/]+)/snapshot\.png)", get_snapshot);
 }

@@ -176,4 +176,38 @@ std::vector<JobSeriesPoint> job_series(Store& store, int64_t id) {
   return out;
 }
 
+int64_t strategy_state_count(Store& store) {
+  if (!store.spec().adaptive()) return 0;
+  Statement q(db_of(store), "SELECT COUNT(*) FROM strategy_states");
+  return q.step() ? q.col_int(0) : 0;
+}
+
+std::vector<StrategyStateRow> strategy_state_rows(Store& store, int64_t from, int64_t limit) {
+  std::vector<StrategyStateRow> out;
+  if (!store.spec().adaptive()) return out;
+  Statement q(db_of(store),
+              "SELECT step, first_job, jobs, finished, simulations_used, best_candidate, "
+              "created_at, state_json FROM strategy_states WHERE step >= ?1 ORDER BY step "
+              "LIMIT ?2");
+  q.bind(1, from).bind(2, limit);
+  while (q.step()) {
+    StrategyStateRow r;
+    r.step = q.col_int(0);
+    r.first_job = q.col_int(1);
+    r.jobs = q.col_int(2);
+    r.finished = q.col_int(3) != 0;
+    r.simulations_used = q.col_int(4);
+    if (!q.col_null(5)) r.best_candidate = q.col_int(5);
+    r.created_at = q.col_double(6);
+    try {
+      r.state = nlohmann::json::parse(q.col_text(7));
+    } catch (const nlohmann::json::exception&) {
+      throw std::runtime_error(store.path() + ": the strategy state of step " +
+                               std::to_string(r.step) + " is not valid JSON.");
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
 }  // namespace swarmgrid

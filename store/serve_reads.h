@@ -90,4 +90,18 @@ struct JobSeriesPoint {
 // A job's time series in time order (empty when the search stores none or it has no result).
 std::vector<JobSeriesPoint> job_series(Store& store, int64_t id);
 
+// One strategy_states row of a method search (docs/schema.md): the strategy after `step`
+// completed batches.
+struct StrategyStateRow {
+  int64_t step = 0, first_job = 0, jobs = 0, simulations_used = 0;
+  bool finished = false;
+  std::optional<int64_t> best_candidate;
+  double created_at = 0;
+  nlohmann::json state;  // state_json, parsed
+};
+// How many steps are stored (0 for a grid search, which has no strategy_states table).
+int64_t strategy_state_count(Store& store);
+// At most `limit` rows from step `from` on, by step (the primary key: cheap at any offset).
+std::vector<StrategyStateRow> strategy_state_rows(Store& store, int64_t from, int64_t limit);
+
 }  // namespace swarmgrid

@@ -143,6 +143,36 @@ class Cmaes final : public Strategy {
     return j;
   }
 
+  // The distribution in the space's own units where a reader expects them: the mean as a point
+  // of the box (not clamped: where the strategy centres its samples), and each field's standard
+  // deviation σ·√C_ii·(hi − lo); σ, C's diagonal and its eigenvalues as the strategy holds them,
+  // in the unit cube.
+  json summary() const override {
+    json j = common_summary(c_);
+    const int n = static_cast<int>(m_.size());
+    std::vector<double> mean(n), sd(n), diagonal(n);
+    for (int d = 0; d < n; ++d) {
+      const double width = c_.box.hi[d] - c_.box.lo[d];
+      mean[d] = c_.box.lo[d] + width * m_[d];
+      diagonal[d] = C_(d, d);
+      sd[d] = sigma_ * std::sqrt(C_(d, d)) * width;
+    }
+    std::vector<double> eigenvalues;
+    if (n > 0) {
+      const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(C_, Eigen::EigenvaluesOnly);
+      for (int d = 0; d < n; ++d) eigenvalues.push_back(eig.eigenvalues()[d]);  // ascending
+    }
+    j["phase"] = phase_;
+    j["generation"] = generation_;
+    j["mean"] = doubles_to_json(mean);
+    j["sigma"] = sigma_;
+    j["sd"] = doubles_to_json(sd);
+    j["covariance_diagonal"] = doubles_to_json(diagonal);
+    j["eigenvalues"] = doubles_to_json(eigenvalues);
+    j["race"] = phase_ == "final race" ? race_summary(race_) : json(nullptr);
+    return j;
+  }
+
   static std::unique_ptr<Strategy> restore(const json& j) {
     auto s = std::make_unique<Cmaes>(common_from_json(j));
     const json& q = j.at("cmaes");

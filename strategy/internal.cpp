@@ -379,5 +379,37 @@ Incumbent race_leader(const Race& race) {
   return in;
 }
 
+json race_summary(const Race& race) {
+  const std::vector<size_t> ranking = race_ranking(race);
+  json survivors = json::array();
+  for (size_t r = 0; r < ranking.size() && static_cast<int64_t>(r) < kSurvivorsShown; ++r) {
+    const auto& c = race.costs[ranking[r]];
+    const double mean =
+        c.empty() ? 0 : std::accumulate(c.begin(), c.end(), 0.0) / static_cast<double>(c.size());
+    survivors.push_back({{"id", race.ids[ranking[r]]},
+                         {"seeds", static_cast<int64_t>(c.size())},
+                         {"mean_cost", c.empty() ? json(nullptr) : json(mean)}});
+  }
+  return {{"candidates", static_cast<int64_t>(race.ids.size())},
+          {"alive", alive_count(race)},
+          {"survivors", std::move(survivors)},
+          {"blocks", race.blocks},
+          {"used", race.used},
+          {"budget", race.budget}};
+}
+
+json common_summary(const Common& c) {
+  return {{"method", c.method},
+          {"budget", c.budget},
+          {"used", c.used},
+          {"finished", c.finished},
+          {"best", c.best.id >= 0 ? incumbent_to_json(c.best) : json(nullptr)}};
+}
+
 }  // namespace detail
+
+json state_summary(const json& state) {
+  return restore_strategy(state)->summary();
+}
+
 }  // namespace swarmgrid::strategy

@@ -80,6 +80,11 @@ void tell_block(Race& race, const Eigen::MatrixXd& costs, int64_t first_test_blo
 // Alive candidate indices, lowest mean cost first (ties: lower index).
 std::vector<size_t> race_ranking(const Race& race);
 Incumbent race_leader(const Race& race);
+// The race for a summary: candidates, survivors (the count, and the best kSurvivorsShown with
+// their mean cost and seeds so far), blocks, simulations used of its budget.
+nlohmann::json race_summary(const Race& race);
+// The part of every summary the common state gives: method, budget, used, finished, incumbent.
+nlohmann::json common_summary(const Common& common);
 
 nlohmann::json doubles_to_json(const std::vector<double>& v);
 std::vector<double> doubles_from_json(const nlohmann::json& j);

@@ -59,6 +59,17 @@ class IteratedRace final : public Strategy {
     return j;
   }
 
+  json summary() const override {
+    json j = common_summary(c_);
+    json elites = json::array();
+    for (const Elite& e : elites_) elites.push_back(e.id);
+    j["phase"] = "race";
+    j["generation"] = iteration_;
+    j["race"] = race_summary(race_);
+    j["elites"] = std::move(elites);
+    return j;
+  }
+
   static std::unique_ptr<Strategy> restore(const json& j) {
     auto s = std::make_unique<IteratedRace>(common_from_json(j));
     const json& r = j.at("race");

@@ -44,6 +44,13 @@ class RandomSearch final : public Strategy {
     return j;
   }
 
+  json summary() const override {
+    json j = common_summary(c_);
+    j["phase"] = "random";
+    j["generation"] = c_.batch_index;
+    return j;
+  }
+
   static std::unique_ptr<Strategy> restore(const json& j) {
     std::vector<uint64_t> seeds;
     for (const auto& s : j.at("random").at("seeds"))

@@ -146,7 +146,20 @@ class Strategy {
   virtual int64_t simulations_used() const = 0;
   virtual int64_t budget() const = 0;
   virtual std::string name() const = 0;
+  // What a person watching the search reads of the state, bounded whatever the budget (a
+  // race lists only its kSurvivorsShown best survivors): its method, phase and generation (a
+  // race's iteration), simulations used of the budget, the incumbent, and per method the
+  // search distribution (cmaes: mean, step size, the covariance's diagonal and eigenvalues) or
+  // the race (its candidates and survivors). docs/dashboard.md (GET /api/db/N/strategy) names
+  // every field.
+  virtual nlohmann::json summary() const = 0;
 };
+
+// The most survivors a race's summary lists (best mean cost first); the count is always given.
+inline constexpr int64_t kSurvivorsShown = 20;
+
+// summary() of the strategy whose state() was `state`.
+nlohmann::json state_summary(const nlohmann::json& state);
 
 // A new strategy for a spec's "method" over `box`, seeds from `seeds`. Throws
 // std::invalid_argument with one sentence naming the offending key ("method key lambda must be

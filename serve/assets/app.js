@@ -189,7 +189,7 @@ function renderOverview(o) {
 
   const p = $('provenance');
   p.replaceChildren(el('thead', {}, el('tr', {},
-    ...['Run', 'Event', 'Started', 'Ended', 'Jobs added', 'Release', 'Host', 'Command'].map((h) => el('th', {text: h})))));
+    ...['Run', 'Event', 'Started', 'Ended', 'Jobs added', 'Release', 'Host', 'Endpoint', 'Command'].map((h) => el('th', {text: h})))));
   const pb = el('tbody');
   for (const r of o.provenance) {
     pb.append(el('tr', {},
@@ -197,7 +197,8 @@ function renderOverview(o) {
       el('td', {text: utc(r.started_at)}), el('td', {text: r.ended_at ? utc(r.ended_at) : 'not ended'}),
       el('td', {class: 'num', text: r.jobs_added.toLocaleString('en-US')}),
       el('td', {class: 'mono', text: r.release, title: r.compiler + ' ' + r.cxx_flags}),
-      el('td', {text: r.host}), el('td', {class: 'mono small', text: r.command_line})));
+      el('td', {text: r.host}), el('td', {class: 'mono', text: r.endpoint ?? '–'}),
+      el('td', {class: 'mono small', text: r.command_line})));
   }
   p.append(pb);
   $('file-note').textContent = o.path + ' · sim_version ' + o.sim_version + ' · created ' + utc(o.created_at);
@@ -624,6 +625,56 @@ async function refreshMethod(o) {
   const box = $('convergence');
   box.replaceChildren();
   if (gens.length) box.append(lineChart(gens, bests, 'best ln(mean cost) by generation', null, 420));
+  await refreshStrategy();
+}
+
+// The strategy's stored state after each completed batch, newest first: the latest
+// STRATEGY_ROWS steps (the API gives the total, so a second request fetches the tail).
+const STRATEGY_ROWS = 50;
+
+function vectorText(v) {
+  return v && v.length ? v.map((x) => num(x, 3)).join(', ') : '–';
+}
+
+function survivorsText(race) {
+  if (!race) return '–';
+  const shown = race.survivors.slice(0, 5).map((s) => '#' + s.id).join(' ');
+  return race.alive + ' of ' + race.candidates + (shown ? ': ' + shown + (race.alive > 5 ? ' …' : '') : '');
+}
+
+async function refreshStrategy() {
+  let page = await api('/strategy?limit=' + STRATEGY_ROWS);
+  if (page.total > STRATEGY_ROWS) page = await api('/strategy?from=' + (page.total - STRATEGY_ROWS) + '&limit=' + STRATEGY_ROWS);
+  const space = page.space.map((f) => f.column).join(', ');
+  $('strategy-note').textContent = page.total + ' steps' + (page.total > page.steps.length ? ', the latest ' + page.steps.length + ' shown' : '') +
+    ' · vectors over (' + space + ')';
+  const cmaes = page.method === 'cmaes';
+  const cols = ['step', 'generation', 'phase', 'simulations', 'best'];
+  if (cmaes) cols.push('σ', 'mean', 'sd', 'cov. diagonal', 'eigenvalues');
+  if (page.method !== 'random') cols.push('survivors');
+  const t = $('strategy-states');
+  t.replaceChildren(el('thead', {}, el('tr', {}, ...cols.map((c) => el('th', {text: c})))));
+  const body = el('tbody');
+  for (const r of [...page.steps].reverse()) {
+    const s = r.state;
+    const cells = [
+      el('td', {class: 'num', text: String(r.step)}),
+      el('td', {class: 'num', text: String(s.generation)}),
+      el('td', {text: s.phase + (r.finished ? ' (finished)' : '')}),
+      el('td', {class: 'num', text: r.simulations_used.toLocaleString('en-US')}),
+      el('td', {class: 'num', text: r.best_candidate === null ? '–' : '#' + r.best_candidate}),
+    ];
+    if (cmaes) {
+      cells.push(el('td', {class: 'num', text: num(s.sigma, 4)}),
+        el('td', {class: 'vec', text: vectorText(s.mean)}),
+        el('td', {class: 'vec', text: vectorText(s.sd)}),
+        el('td', {class: 'vec', text: vectorText(s.covariance_diagonal)}),
+        el('td', {class: 'vec', text: vectorText(s.eigenvalues)}));
+    }
+    if (page.method !== 'random') cells.push(el('td', {class: 'mono', text: survivorsText(s.race)}));
+    body.append(el('tr', {'data-step': r.step}, ...cells));
+  }
+  t.append(body);
 }
 
 async function tick() {

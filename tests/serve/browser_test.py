@@ -7,7 +7,10 @@ runs, starts a worker, and requires the heatmap to fill in while results land (w
 reload). Then it reads the numbers out of the DOM and requires them to equal
 `swarmgrid query cells`, pins the third axis to its other value and checks again, clicks a cell
 and checks its table against `swarmgrid query jobs`, sorts it, opens a job's series and
-snapshot, and saves a screenshot (OUT/dashboard.png) as the test's artifact.
+snapshot, checks the provenance shows the endpoint the coordinator bound, and saves a screenshot
+(OUT/dashboard.png) as the test's artifact. Last, a small CMA-ES search is run and served: its
+method panel must list every stored strategy step with the numbers of /api/db/0/strategy
+(OUT/dashboard-method.png).
 
 usage: browser_test.py --swarmgrid BUILD/swarmgrid --out DIR
 """
@@ -43,6 +46,18 @@ SPEC = {
     "series_every": 30.0,
 }
 CELLS_PER_SLICE = 25
+
+# A CMA-ES search small enough to run in seconds, long enough to reach its final race.
+METHOD_SPEC = {
+    "name": "browser-method-test",
+    "scenario": {"groups": 2, "robots_per_group": 3, "arena": 100.0, "duration": 5.0},
+    "space": [
+        {"field": "controller.vl2", "min": -1, "max": 1},
+        {"field": "controller.vr2", "min": -1, "max": 1},
+    ],
+    "method": {"name": "cmaes", "budget": 400},
+    "seeds": {"first": 1, "count": 1000},
+}
 
 
 class Failure(Exception):
@@ -150,6 +165,52 @@ def compare_cells(driver, cells, arena):
         for key, dom in (("n", c["n"]), ("mean_cost", c["mean"]), ("sem_cost", c["sem"])):
             check(dom == row[key], "cell (%s, %s) arena %s: page %s = %r, query cells %r"
                   % (c["x"], c["y"], arena, key, dom, row[key]))
+
+
+def serve_url(start, tmp, db, log):
+    """Starts `serve` on `db` and returns its address once it has printed it."""
+    start(["serve", "--db", db, "--bind", "127.0.0.1:0"], log)
+    line = wait_for("serve to print its address", lambda: open(os.path.join(tmp, log)).read().strip())
+    check("http://127.0.0.1:" in line, "serve printed: " + line)
+    return line.split()[2]
+
+
+def close(a, b):
+    """The page prints 3 or 4 significant digits: equal to that precision."""
+    return abs(a - b) <= 5e-3 * max(abs(a), abs(b), 1e-300)
+
+
+def check_strategy_panel(driver, url):
+    """The method panel's strategy table, newest step first, against the API's numbers."""
+    with urllib.request.urlopen(url + "api/db/0/strategy?limit=50") as r:
+        page = json.load(r)
+    check(page["method"] == "cmaes" and page["total"] == len(page["steps"]) > 3,
+          "the CMA-ES search stored %s steps" % page["total"])
+    wait_for("the strategy table", lambda: driver.js(
+        "return document.querySelectorAll('#strategy-states tbody tr').length;") == page["total"])
+    rows = driver.js("""return [...document.querySelectorAll('#strategy-states tbody tr')].map((r) =>
+        ({step: Number(r.dataset.step), cells: [...r.cells].map((c) => c.textContent)}));""")
+    heads = driver.js("return [...document.querySelectorAll('#strategy-states thead th')].map((h) => h.textContent);")
+    for name in ("step", "σ", "mean", "sd", "cov. diagonal", "eigenvalues", "survivors"):
+        check(name in heads, "the strategy table has no %r column: %s" % (name, heads))
+    col = {h: i for i, h in enumerate(heads)}
+    check([r["step"] for r in rows] == [s["step"] for s in reversed(page["steps"])],
+          "the strategy table's steps %s are not the stored ones, newest first" % [r["step"] for r in rows])
+    final_race = False
+    for row, step in zip(rows, reversed(page["steps"])):
+        st = step["state"]
+        cells = row["cells"]
+        check(close(float(cells[col["σ"]]), st["sigma"]), "step %d: σ %s, API %r" % (step["step"], cells[col["σ"]], st["sigma"]))
+        for name, key in (("mean", "mean"), ("sd", "sd"), ("cov. diagonal", "covariance_diagonal"),
+                          ("eigenvalues", "eigenvalues")):
+            shown = [float(x) for x in cells[col[name]].split(", ")]
+            check(len(shown) == len(st[key]) and all(close(a, b) for a, b in zip(shown, st[key])),
+                  "step %d: %s %s, API %r" % (step["step"], name, cells[col[name]], st[key]))
+        if st["race"]:
+            final_race = True
+            check(cells[col["survivors"]].startswith("%d of %d" % (st["race"]["alive"], st["race"]["candidates"])),
+                  "step %d: survivors %r, API %r" % (step["step"], cells[col["survivors"]], st["race"]))
+    check(final_race, "no step of the final race was shown")
 
 
 def main():
@@ -295,6 +356,24 @@ def main():
         driver.screenshot(shot)
         print("screenshot:", shot)
         check(serve.poll() is None, "serve exited during the test")
+        # The provenance names the endpoint the coordinator bound.
+        endpoints = driver.js("return [...document.querySelectorAll('#provenance tbody tr')].map((r) => r.cells[7].textContent);")
+        check(endpoints == [endpoint], "the provenance shows endpoints %s, the coordinator bound %s" % (endpoints, endpoint))
+
+        # A method search: the strategy's state per generation.
+        method_spec = os.path.join(tmp, "method.json")
+        method_db = os.path.join(tmp, "method.db")
+        with open(method_spec, "w") as f:
+            json.dump(METHOD_SPEC, f)
+        run = swarmgrid("run", "--spec", method_spec, "--db", method_db, "--threads", "1", "--progress", "none")
+        check(run.returncode == 0, "the method search failed: " + run.stderr)
+        method_url = serve_url(lambda cmd, log: start([exe, *cmd], log), tmp, method_db, "serve-method.log")
+        driver.get(method_url)
+        check_strategy_panel(driver, method_url)
+        time.sleep(0.3)
+        shot = os.path.join(args.out, "dashboard-method.png")
+        driver.screenshot(shot)
+        print("screenshot:", shot)
         print("browser test passed")
         return 0
     except Failure as e:

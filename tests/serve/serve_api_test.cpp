@@ -269,6 +269,12 @@ TEST_F(ServeApi, HeatmapBadRequestsSaySo) {
   expect_refused("/api/db/0/heatmap?x=vl2&x=vr2", 400, "at most once");
 }
 
+TEST_F(ServeApi, AGridSearchHasNoStrategyStates) {
+  expect_refused("/api/db/0/strategy", 404,
+                 "search \"serve-api-test\" is a grid search: only a method search has strategy "
+                 "states.");
+}
+
 TEST_F(ServeApi, CellListsItsSeedsAsQueryJobsDoes) {
   const json jobs = query("jobs");
   const json c = server_->get_json("/api/db/0/cell?vl2=1&vr2=1&groups=3");
@@ -546,6 +552,144 @@ TEST(ServeMethod, BestIsExactlyQueryBest) {
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, 400);
   EXPECT_NE(bad->body.find("top must be a non-negative whole number"), std::string::npos);
+}
+
+// A small method search of `method` over (vl2, vr2), run to its end by `swarmgrid run`.
+std::string method_store(const TempDir& dir, const std::string& method) {
+  test::write_file(dir / (method + ".json"), R"({"name": "serve-)" + method + R"(",
+    "scenario": {"groups": 2, "robots_per_group": 3, "arena": 100.0, "duration": 5.0},
+    "space": [{"field": "controller.vl2", "min": -1, "max": 1},
+              {"field": "controller.vr2", "min": -0.5, "max": 1}],
+    "method": {"name": ")" + method + R"(", "budget": 400},
+    "seeds": {"first": 1, "count": 1000}})");
+  const std::string db = dir.file(method + ".db");
+  const Captured run = test::run_captured({"run", "--spec", dir.file(method + ".json"), "--db", db,
+                                           "--threads", "2", "--progress", "none"},
+                                          dir.path());
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  return db;
+}
+
+// Every stored step (strategy_states, read here with plain SQL) as /strategy lists it: the
+// row's columns, and the summary against the raw state: the CMA-ES mean and spread in the
+// space's units, σ, C's diagonal, eigenvalues with C's trace and Frobenius norm; a race's
+// candidates, survivors (best first) and elites.
+void expect_steps_match(const json& page, const std::string& db, int64_t from) {
+  test::SqlFile sql(db);
+  const auto rows = sql.rows(
+      "SELECT step, first_job, jobs, finished, simulations_used, COALESCE(best_candidate, -1), "
+      "state_json FROM strategy_states WHERE step >= " +
+      std::to_string(from) + " ORDER BY step");
+  ASSERT_EQ(page["steps"].size(), std::min<size_t>(rows.size(), page["limit"].get<size_t>()));
+  const std::vector<double> lo = {-1, -0.5}, hi = {1, 1};
+  for (size_t i = 0; i < page["steps"].size(); ++i) {
+    const json& step = page["steps"][i];
+    const json raw = json::parse(rows[i][6]);
+    SCOPED_TRACE("step " + rows[i][0]);
+    EXPECT_EQ(step["step"], std::stoll(rows[i][0]));
+    EXPECT_EQ(step["first_job"], std::stoll(rows[i][1]));
+    EXPECT_EQ(step["jobs"], std::stoll(rows[i][2]));
+    EXPECT_EQ(step["finished"], rows[i][3] == "1");
+    EXPECT_EQ(step["simulations_used"], std::stoll(rows[i][4]));
+    EXPECT_EQ(step["best_candidate"],
+              rows[i][5] == "-1" ? json(nullptr) : json(std::stoll(rows[i][5])));
+    const json& s = step["state"];
+    EXPECT_EQ(s["method"], raw["method"]);
+    EXPECT_EQ(s["used"], raw["used"]);
+    EXPECT_EQ(s["best"], raw["best"]["id"] == -1 ? json(nullptr) : raw["best"]);
+    if (raw["method"] == "cmaes") {
+      const json& c = raw["cmaes"];
+      EXPECT_EQ(s["phase"], c["phase"]);
+      EXPECT_EQ(s["generation"], c["generation"]);
+      EXPECT_EQ(s["sigma"], c["sigma"]);
+      double trace = 0, frobenius = 0, eigen_sum = 0, eigen_squares = 0;
+      for (size_t d = 0; d < 2; ++d) {
+        const double m = c["mean"][d], cdd = c["covariance"][d][d], sigma = c["sigma"];
+        EXPECT_EQ(s["mean"][d].get<double>(), lo[d] + (hi[d] - lo[d]) * m);
+        EXPECT_EQ(s["covariance_diagonal"][d].get<double>(), cdd);
+        EXPECT_EQ(s["sd"][d].get<double>(), sigma * std::sqrt(cdd) * (hi[d] - lo[d]));
+        trace += cdd;
+        for (size_t e = 0; e < 2; ++e) {
+          frobenius += c["covariance"][d][e].get<double>() * c["covariance"][d][e].get<double>();
+        }
+        eigen_sum += s["eigenvalues"][d].get<double>();
+        eigen_squares += s["eigenvalues"][d].get<double>() * s["eigenvalues"][d].get<double>();
+      }
+      EXPECT_LE(s["eigenvalues"][0], s["eigenvalues"][1]);
+      EXPECT_NEAR(eigen_sum, trace, 1e-12 * trace);
+      EXPECT_NEAR(eigen_squares, frobenius, 1e-10 * frobenius);
+    }
+    const json* race = raw["method"] == "race"                           ? &raw["race"]["race"]
+                       : raw["cmaes"].value("phase", "") == "final race" ? &raw["cmaes"]["race"]
+                                                                         : nullptr;
+    if (race == nullptr) {
+      EXPECT_TRUE(s["race"].is_null()) << s;
+      continue;
+    }
+    int64_t alive = 0;
+    for (const auto& a : (*race)["alive"]) alive += a.get<int>();
+    EXPECT_EQ(s["race"]["candidates"], (*race)["ids"].size());
+    EXPECT_EQ(s["race"]["alive"], alive);
+    EXPECT_EQ(s["race"]["used"], (*race)["used"]);
+    EXPECT_EQ(s["race"]["survivors"].size(), std::min<int64_t>(alive, 20));
+    double previous = -INFINITY;
+    for (const json& survivor : s["race"]["survivors"]) {
+      size_t k = 0;
+      while (k < (*race)["ids"].size() && (*race)["ids"][k] != survivor["id"]) ++k;
+      ASSERT_LT(k, (*race)["ids"].size()) << survivor;
+      EXPECT_EQ((*race)["alive"][k], 1) << survivor;
+      EXPECT_EQ(survivor["seeds"], (*race)["costs"][k].size());
+      if (!survivor["mean_cost"].is_null()) {
+        EXPECT_GE(survivor["mean_cost"].get<double>(), previous);
+        previous = survivor["mean_cost"];
+      }
+    }
+    if (raw["method"] == "race") {
+      EXPECT_EQ(s["generation"], raw["race"]["iteration"]);
+      ASSERT_EQ(s["elites"].size(), raw["race"]["elites"].size());
+      for (size_t e = 0; e < s["elites"].size(); ++e) {
+        EXPECT_EQ(s["elites"][e], raw["race"]["elites"][e]["id"]);
+      }
+    }
+  }
+}
+
+TEST(ServeMethod, StrategyListsEveryStepsStateSummarised) {
+  TempDir dir;
+  const std::string cmaes = method_store(dir, "cmaes");
+  const std::string race = method_store(dir, "race");
+  Server s({"--db", cmaes, "--db", race}, dir / "serve.log");
+  for (const auto& [n, db] : {std::pair{0, cmaes}, std::pair{1, race}}) {
+    const std::string base = "/api/db/" + std::to_string(n) + "/strategy";
+    const json all = s.get_json(base);
+    SCOPED_TRACE(db);
+    EXPECT_EQ(all["total"], test::SqlFile(db).scalar("SELECT COUNT(*) FROM strategy_states"));
+    EXPECT_GE(all["total"], 5);
+    EXPECT_EQ(all["from"], 0);
+    EXPECT_EQ(all["limit"], 100);
+    ASSERT_EQ(all["space"].size(), 2u);
+    EXPECT_EQ(all["space"][1],
+              (json{{"column", "vr2"}, {"field", "controller.vr2"}, {"min", -0.5}, {"max", 1.0}}));
+    expect_steps_match(all, db, 0);
+    // A page: from a step on, at most `limit` steps; past the end, none.
+    const json page = s.get_json(base + "?from=2&limit=3");
+    EXPECT_EQ(page["total"], all["total"]);
+    expect_steps_match(page, db, 2);
+    EXPECT_EQ(page["steps"].size(), 3u);
+    EXPECT_TRUE(s.get_json(base + "?from=100000")["steps"].empty());
+  }
+  const json c = s.get_json("/api/db/0/strategy");
+  bool final_race = false;
+  for (const json& step : c["steps"]) final_race |= step["state"]["phase"] == "final race";
+  EXPECT_TRUE(final_race) << "the budget reaches CMA-ES's final race";
+  for (const auto& [query, sentence] :
+       {std::pair{"?limit=0", "limit must be 1 to 1000, not 0."},
+        std::pair{"?limit=1001", "limit must be 1 to 1000, not 1001."},
+        std::pair{"?from=-1", "from must be a non-negative whole number, not \"-1\"."},
+        std::pair{"?step=1", "unknown parameter \"step\" (strategy takes from, limit)."}}) {
+    const json e = s.get_json("/api/db/0/strategy" + std::string(query), 400);
+    EXPECT_EQ(e["error"], sentence) << query;
+  }
 }
 
 TEST(ServeBind, LoopbackIsDefaultAndOtherAddressesNeedATokenOrInsecure) {

@@ -292,6 +292,53 @@ TEST(State, ARestoredStrategyProposesExactlyTheSameBatches) {
   }
 }
 
+// The summary a person reads: the same from the live strategy and from its stored state, and
+// sized by the space and the race cap, whatever the budget spent.
+TEST(State, TheSummaryIsTheStoredStatesAndBounded) {
+  const Objective f = noisy_quadratic({0.2, 0.9, -0.4, 1.3, -1.1, 0.0});
+  for (const json& method : kMethods) {
+    auto s = make_strategy(method, kBox, kSeeds);
+    int batch = 0;
+    while (s->pending()) {
+      const json summary = s->summary();
+      ASSERT_EQ(state_summary(json::parse(s->state().dump())), summary)
+          << method["name"] << " batch " << batch;
+      EXPECT_EQ(summary["method"], method["name"]);
+      EXPECT_EQ(summary["used"], s->simulations_used());
+      EXPECT_EQ(summary["budget"], s->budget());
+      EXPECT_LE(summary.dump().size(), 8000u) << summary;
+      if (summary.contains("race") && summary["race"].is_object()) {
+        EXPECT_LE(summary["race"]["survivors"].size(), static_cast<size_t>(kSurvivorsShown));
+        EXPECT_LE(summary["race"]["survivors"].size(), summary["race"]["alive"].get<size_t>());
+      }
+      if (method["name"] == "cmaes") {
+        ASSERT_EQ(summary["mean"].size(), 6u);
+        ASSERT_EQ(summary["eigenvalues"].size(), 6u);
+        double trace = 0, eigen_sum = 0;
+        for (size_t d = 0; d < 6; ++d) {
+          trace += summary["covariance_diagonal"][d].get<double>();
+          eigen_sum += summary["eigenvalues"][d].get<double>();
+          if (d > 0) {
+            EXPECT_LE(summary["eigenvalues"][d - 1], summary["eigenvalues"][d]);
+          }
+          EXPECT_GT(summary["sd"][d].get<double>(), 0);
+        }
+        EXPECT_NEAR(eigen_sum, trace, 1e-12 * trace);
+        if (batch == 0) {
+          // Before any batch: C = I, so every eigenvalue is 1 and sd = σ·(hi − lo).
+          for (size_t d = 0; d < 6; ++d) {
+            EXPECT_EQ(summary["eigenvalues"][d].get<double>(), 1.0);
+            EXPECT_EQ(summary["sd"][d].get<double>(), summary["sigma"].get<double>() * 2.0);
+          }
+        }
+      }
+      s->tell(evaluate(*s->pending(), f));
+      ++batch;
+    }
+    EXPECT_EQ(s->summary()["finished"], true) << method["name"];
+  }
+}
+
 TEST(Box, CandidatesAreRoundedToTheSpacesDecimals) {
   Box box = kBox;
   box.decimals = 6;
