@@ -4,6 +4,7 @@
 // "beats random"; with several (a generalisation): pc at 1800 s against the paper's in each.
 
 #include <algorithm>
+#include <iomanip>
 #include <sstream>
 
 #include "common/text.h"
@@ -67,10 +68,15 @@ std::string cost_text(const MeanSem& m) {
   return s.str();
 }
 
+// Two decimals down to 0.01, then two significant digits ("2.0e-03", not "0.00": the smallest
+// exact p of 10 paired seeds is 2 / 2^10).
 std::string p_text(double p) {
   std::ostringstream s;
-  s.precision(2);
-  s << (p < 1e-3 ? std::scientific : std::fixed) << p;
+  if (p >= 0.01) {
+    s << std::fixed << std::setprecision(2) << p;
+  } else {
+    s << std::scientific << std::setprecision(1) << p;
+  }
   return s.str();
 }
 

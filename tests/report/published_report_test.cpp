@@ -1,10 +1,12 @@
-// The README's report command, run as a new user runs it on a fresh clone, rebuilds the
-// committed cells.csv and validation.csv byte for byte. The command is read from README.md
+// The README's report commands, run as a new user runs them on a fresh clone, rebuild the
+// committed CSVs byte for byte: cells.csv and validation.csv of the paper, confirmation.csv and
+// generalisation.csv of the six-parameter study. The command is read from README.md
 // itself, and its input files are copied into a temp directory first, so that nothing in the
 // repository is written.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -20,40 +22,36 @@ namespace fs = std::filesystem;
 
 const fs::path kSource = SWARMGRID_SOURCE_DIR;
 
-// The words of the README's `build/swarmgrid report ...` command (continuation lines joined),
-// without the executable; empty when the README has none.
-std::vector<std::string> readme_report_command() {
+// The words of each of the README's `build/swarmgrid report ...` commands (continuation lines
+// joined), without the executable.
+std::vector<std::vector<std::string>> readme_report_commands() {
   std::istringstream readme(test::read_file(kSource / "README.md"));
+  std::vector<std::vector<std::string>> commands;
   std::string command;
   for (std::string line; std::getline(readme, line);) {
     if (command.empty() && line.rfind("build/swarmgrid report ", 0) != 0) continue;
     const bool continued = !line.empty() && line.back() == '\\';
     command += continued ? line.substr(0, line.size() - 1) : line;
-    if (!continued) break;
+    if (continued) continue;
+    std::istringstream words(command);
+    std::vector<std::string> out;
+    for (std::string w; words >> w;) out.push_back(w);
+    out.erase(out.begin());  // build/swarmgrid
+    commands.push_back(out);
+    command.clear();
   }
-  std::istringstream words(command);
-  std::vector<std::string> out;
-  for (std::string w; words >> w;) out.push_back(w);
-  if (!out.empty()) out.erase(out.begin());  // build/swarmgrid
-  return out;
+  return commands;
 }
 
-TEST(PublishedReport, ReadmeCommandRebuildsCellsAndValidationCsv) {
-  const std::vector<std::string> args = readme_report_command();
-  ASSERT_FALSE(args.empty()) << "README.md has no `build/swarmgrid report` command";
-  const std::string joined = [&] {
-    std::string s;
-    for (const auto& a : args) s += a + " ";
-    return s;
-  }();
-  // The command this test promises to keep working: both committed databases, the notes.
-  for (const char* part :
-       {"report ", "--db docs/results/paper-grid.db ", "--db docs/results/paper-validation.db ",
-        "--out docs/results ", "--notes docs/results/notes.md "}) {
-    EXPECT_NE(joined.find(part), std::string::npos) << "README's command: " << joined;
-  }
+std::string joined(const std::vector<std::string>& args) {
+  std::string s;
+  for (const auto& a : args) s += a + " ";
+  return s;
+}
 
-  // Every file the command reads, at the same relative path under a scratch root.
+// Runs `args` in a scratch root holding a copy of every file it reads (at the same relative
+// path) and requires each of `csvs` (relative paths) to equal the committed file byte for byte.
+void expect_rebuilds(const std::vector<std::string>& args, const std::vector<std::string>& csvs) {
   test::TempDir root;
   for (size_t i = 0; i + 1 < args.size(); ++i) {
     if (args[i] != "--db" && args[i] != "--notes") continue;
@@ -67,11 +65,42 @@ TEST(PublishedReport, ReadmeCommandRebuildsCellsAndValidationCsv) {
   in_root.timeout_s = 600;
   const test::Outcome o = test::run_limited(args, root / "report.log", in_root);
   ASSERT_EQ(o.code, 0) << o.output;
-  for (const char* file : {"docs/results/cells.csv", "docs/results/validation.csv"}) {
+  for (const std::string& file : csvs) {
     ASSERT_TRUE(fs::exists(root.path() / file)) << file << " not written: " << o.output;
     EXPECT_TRUE(test::read_file(root.path() / file) == test::read_file(kSource / file))
         << file << " rebuilt by the README's command differs from the committed one";
   }
+}
+
+// The README command whose words contain every one of `parts`; empty when there is none.
+std::vector<std::string> command_with(const std::vector<const char*>& parts) {
+  for (const auto& args : readme_report_commands()) {
+    const std::string text = joined(args);
+    if (std::all_of(parts.begin(), parts.end(),
+                    [&](const char* p) { return text.find(p) != std::string::npos; })) {
+      return args;
+    }
+  }
+  return {};
+}
+
+TEST(PublishedReport, ReadmeCommandRebuildsCellsAndValidationCsv) {
+  // The command this test promises to keep working: both committed databases, the notes.
+  const std::vector<std::string> args = command_with(
+      {"report ", "--db docs/results/paper-grid.db ", "--db docs/results/paper-validation.db ",
+       "--out docs/results ", "--notes docs/results/notes.md "});
+  ASSERT_FALSE(args.empty()) << "README.md has no report command over the paper's databases";
+  expect_rebuilds(args, {"docs/results/cells.csv", "docs/results/validation.csv"});
+}
+
+TEST(PublishedReport, ReadmeCommandRebuildsTheSixParameterConfirmation) {
+  const std::vector<std::string> args = command_with(
+      {"report ", "--db docs/results/controller-6d/headline-cmaes.db ",
+       "--db docs/results/controller-6d/confirmation.db ",
+       "--db docs/results/controller-6d/generalisation.db ", "--out docs/results/controller-6d "});
+  ASSERT_FALSE(args.empty()) << "README.md has no report command over the six-parameter study";
+  expect_rebuilds(args, {"docs/results/controller-6d/confirmation.csv",
+                         "docs/results/controller-6d/generalisation.csv"});
 }
 
 }  // namespace
