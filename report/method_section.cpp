@@ -36,7 +36,9 @@ void markdown_table(std::ostream& md, const Table& t) {
 // A long list of seeds (a confirmation's 200) as its count and ends.
 std::string seeds_text(const nlohmann::json& seeds) {
   constexpr size_t kListedSeeds = 10;
-  if (!seeds.is_array() || seeds.size() <= kListedSeeds) return "`" + seeds.dump() + "`";
+  // Appends, not "`" + dump(): GCC 12 at -O3 raises a false -Wrestrict on literal + string&&.
+  if (!seeds.is_array() || seeds.size() <= kListedSeeds)
+    return std::string("`").append(seeds.dump()).append("`");
   return std::to_string(seeds.size()) + " listed, the first `" + seeds.front().dump() +
          "`, the last `" + seeds.back().dump() + "`";
 }
