@@ -31,8 +31,8 @@ void BM_BollardsRun(benchmark::State& state) {
   scenario.bollards = true;
   uint64_t seed = 1;
   for (auto _ : state) benchmark::DoNotOptimize(swarmgrid::sim::run(scenario, seed++).cost);
-  state.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                    benchmark::Counter::kIsRate);
+  state.counters["runs_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_BollardsRun)->Unit(benchmark::kMillisecond)->Iterations(3);
 
