@@ -1,6 +1,6 @@
 # The scheduler: job queue, leases, heartbeats, requeue, persistence, progress.
-add_library(swarmgrid_coordinator STATIC coordinator.cpp method_search.cpp progress.cpp
-                                         result_check.cpp writer.cpp zap.cpp)
+add_library(swarmgrid_coordinator STATIC coordinator.cpp method_search.cpp peers.cpp progress.cpp
+                                         result_check.cpp scheduler.cpp writer.cpp zap.cpp)
 target_include_directories(swarmgrid_coordinator PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarmgrid_coordinator PUBLIC swarmgrid_proto swarmgrid_store Threads::Threads
                                             PRIVATE swarmgrid_common swarmgrid_spec swarmgrid_sim
