@@ -23,6 +23,7 @@
 #include "process.h"
 #include "report/report.h"
 #include "sim/version.h"
+#include "spec_texts.h"
 #include "sql.h"
 
 namespace swarmgrid {
@@ -352,14 +353,10 @@ TEST(HeatmapValues, PaperGridIsLnOfTheSqlMean) {
 
 // A real method search (random, 4 candidates × 1 seed each in a tiny world) whose answer the
 // comparison's verdicts are about; its costs do not matter here.
-const char* const kTinyMethodSpec = R"({"name": "tiny-random",
+const std::string kTinyMethodSpec = std::string(R"({"name": "tiny-random",
   "scenario": {"groups": 2, "robots_per_group": 3, "arena": 60.0, "duration": 10.0},
-  "space": [{"field": "controller.vl0", "min": -1, "max": 1},
-            {"field": "controller.vr0", "min": -1, "max": 1},
-            {"field": "controller.vl1", "min": -1, "max": 1},
-            {"field": "controller.vr1", "min": -1, "max": 1},
-            {"field": "controller.vl2", "min": -1, "max": 1},
-            {"field": "controller.vr2", "min": -1, "max": 1}],
+  )") + test::all_wheels_space() +
+                                    R"(
   "method": {"name": "random", "budget": 4, "seeds_per_candidate": 1, "seed": 1},
   "seeds": {"first": 1000001, "count": 100}})";
 

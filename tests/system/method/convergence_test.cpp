@@ -13,6 +13,7 @@
 #include "process.h"
 #include "render/convergence.h"
 #include "report/report.h"
+#include "spec_texts.h"
 #include "sql.h"
 #include "store/store.h"
 
@@ -20,14 +21,10 @@ namespace swarmgrid::test {
 namespace {
 
 // The harness's small world (12 robots, 20 simulated seconds): a search takes about a second.
-const char* const kMethodSpec = R"({"name": "converge-e2e",
+const std::string kMethodSpec = std::string(R"({"name": "converge-e2e",
   "scenario": {"groups": 3, "robots_per_group": 4, "arena": 100.0, "duration": 20.0},
-  "space": [{"field": "controller.vl0", "min": -1, "max": 1},
-            {"field": "controller.vr0", "min": -1, "max": 1},
-            {"field": "controller.vl1", "min": -1, "max": 1},
-            {"field": "controller.vr1", "min": -1, "max": 1},
-            {"field": "controller.vl2", "min": -1, "max": 1},
-            {"field": "controller.vr2", "min": -1, "max": 1}],
+  )") + all_wheels_space() +
+                                R"(
   "method": {"name": "cmaes", "budget": 300, "seed": 3, "seeds_min": 2, "seeds_max": 4,
              "final_race_block": 2},
   "seeds": {"first": 1000001, "count": 100000}})";
@@ -45,7 +42,7 @@ std::string fixed4(double v) {
   return b;
 }
 
-void run_spec(const TempDir& dir, const char* spec, const std::string& name) {
+void run_spec(const TempDir& dir, const std::string& spec, const std::string& name) {
   write_file(dir.file(name + ".json"), spec);
   ASSERT_EQ(run_swarmgrid({"run", "--spec", dir.file(name + ".json"), "--db",
                            dir.file(name + ".db"), "--threads", "2", "--progress", "none"},

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "process.h"
+#include "spec_texts.h"
 #include "sql.h"
 
 namespace swarmgrid::test {
@@ -19,14 +20,10 @@ namespace {
 
 // A small world (12 robots, 20 simulated seconds) so that a search takes about a second.
 std::string method_spec(const std::string& method) {
-  return R"({"name": "method-e2e",
+  return std::string(R"({"name": "method-e2e",
   "scenario": {"groups": 3, "robots_per_group": 4, "arena": 100.0, "duration": 20.0},
-  "space": [{"field": "controller.vl0", "min": -1, "max": 1},
-            {"field": "controller.vr0", "min": -1, "max": 1},
-            {"field": "controller.vl1", "min": -1, "max": 1},
-            {"field": "controller.vr1", "min": -1, "max": 1},
-            {"field": "controller.vl2", "min": -1, "max": 1},
-            {"field": "controller.vr2", "min": -1, "max": 1}],
+  )") + all_wheels_space() +
+         R"(
   "method": )" +
          method +
          R"(,
