@@ -201,11 +201,17 @@ void get_best(Dashboard& d, const httplib::Request& req, httplib::Response& res)
                         [&] { return format_table(query_best(*db.store, top), Format::json); }));
 }
 
+// The cache key of an endpoint's answer: its name and every query parameter, in order.
+std::string query_key(const std::string& name, const Params& params) {
+  std::string key = name;
+  for (const auto& [k, v] : params) key += "&" + k + "=" + v;
+  return key;
+}
+
 void get_heatmap(Dashboard& d, const httplib::Request& req, httplib::Response& res) {
   Database& db = database_of(d, req.matches[1]);
   const Params params = params_of(req);
-  std::string key = "heatmap";
-  for (const auto& [k, v] : params) key += "&" + k + "=" + v;
+  const std::string key = query_key("heatmap", params);
   std::lock_guard lock(db.mutex);
   refresh(db);
   const std::string version = db.version.results_key();
@@ -219,8 +225,7 @@ void get_heatmap(Dashboard& d, const httplib::Request& req, httplib::Response& r
 void get_strategy(Dashboard& d, const httplib::Request& req, httplib::Response& res) {
   Database& db = database_of(d, req.matches[1]);
   const Params params = params_of(req);
-  std::string key = "strategy";
-  for (const auto& [k, v] : params) key += "&" + k + "=" + v;
+  const std::string key = query_key("strategy", params);
   std::lock_guard lock(db.mutex);
   refresh(db);
   // A step is committed with the jobs of its next batch: the results key covers it.
