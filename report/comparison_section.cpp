@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 #include "common/text.h"
@@ -46,12 +47,44 @@ std::vector<double> values_of(const ControllerRuns& r, double PairedRun::*field)
   return v;
 }
 
-std::vector<double> pc_1800_percent(const ControllerRuns& r) {
+std::vector<double> pc_1800_of(const ControllerRuns& r) {
   std::vector<double> v;
   for (const PairedRun& run : r.runs) {
-    if (run.pc_1800) v.push_back(100 * *run.pc_1800);
+    if (run.pc_1800) v.push_back(*run.pc_1800);
   }
   return v;
+}
+
+// One row of the section's table and its CSV: a controller in a configuration, its statistics
+// (pc as a fraction), and the paired comparison with P in the same configuration.
+struct Row {
+  const ControllerRuns* runs = nullptr;
+  MeanSem cost, pc, u, pc_1800;
+  std::optional<PairedComparison> vs_paper;  // unset for P itself, or without P
+};
+
+// Every row, in the order of f.runs (each bootstrap computed once).
+std::vector<Row> table_rows(const ComparisonFindings& f) {
+  std::vector<Row> rows;
+  for (const ControllerRuns& r : f.runs) {
+    Row row{&r,
+            mean_sem(values_of(r, &PairedRun::cost)),
+            mean_sem(values_of(r, &PairedRun::pc)),
+            mean_sem(values_of(r, &PairedRun::u)),
+            mean_sem(pc_1800_of(r)),
+            std::nullopt};
+    const ControllerRuns* paper = find_runs(f.runs, r.configuration, kPaperController);
+    if (paper != nullptr && paper != &r) row.vs_paper = compare_costs(r, *paper);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// A fraction's mean and sem in percent.
+MeanSem percent(MeanSem m) {
+  m.mean *= 100;
+  m.sem *= 100;
+  return m;
 }
 
 std::string mean_sem_text(const MeanSem& m, int digits) {
@@ -92,24 +125,21 @@ void controllers_table(std::ostream& md, const ComparisonFindings& f,
      << " controller | label | n | mean cost ± sem | ratio to P [95 % CI] | Wilcoxon p vs P | pc "
         "at end (%) | u at end | pc at 1800 s (%) |\n|"
      << (several ? "---|" : "") << "---|---|---|---|---|---|---|---|---|\n";
+  const std::vector<Row> rows = table_rows(f);
   for (const std::string& config : configs) {
-    const ControllerRuns* paper = find_runs(f.runs, config, kPaperController);
-    for (const ControllerRuns& r : f.runs) {
+    for (const Row& row : rows) {
+      const ControllerRuns& r = *row.runs;
       if (r.configuration != config) continue;
-      std::vector<double> pc = values_of(r, &PairedRun::pc);
-      for (double& v : pc) v *= 100;
       md << '|' << (several ? " " + config + " |" : "") << ' ' << controller_text(r.controller)
          << " | " << label_of(f, r.controller) << " | " << r.runs.size() << " | "
-         << cost_text(mean_sem(values_of(r, &PairedRun::cost))) << " | ";
-      if (paper != nullptr && paper != &r) {
-        const PairedComparison c = compare_costs(r, *paper);
-        md << ratio_text(c) << " | " << p_text(c.wilcoxon.p_value);
+         << cost_text(row.cost) << " | ";
+      if (row.vs_paper) {
+        md << ratio_text(*row.vs_paper) << " | " << p_text(row.vs_paper->wilcoxon.p_value);
       } else {
         md << " | ";
       }
-      md << " | " << mean_sem_text(mean_sem(pc), 2) << " | "
-         << mean_sem_text(mean_sem(values_of(r, &PairedRun::u)), 2) << " | "
-         << mean_sem_text(mean_sem(pc_1800_percent(r)), 2) << " |\n";
+      md << " | " << mean_sem_text(percent(row.pc), 2) << " | " << mean_sem_text(row.u, 2) << " | "
+         << mean_sem_text(percent(row.pc_1800), 2) << " |\n";
     }
   }
   md << "\nMeans ± standard errors over the seeds; the ratio, its interval and the Wilcoxon test "
@@ -223,27 +253,22 @@ std::string comparison_csv(const ComparisonFindings& f) {
   const auto put = [&out](const MeanSem& m) {
     out << ',' << (m.n ? shortest_text(m.mean) : "") << ',' << (m.n ? shortest_text(m.sem) : "");
   };
-  for (const ControllerRuns& r : f.runs) {
-    const sim::Controller& c = r.controller;
-    out << '"' << r.configuration << '"';
+  for (const Row& row : table_rows(f)) {
+    const sim::Controller& c = row.runs->controller;
+    out << '"' << row.runs->configuration << '"';
     for (double v : {c.vl0, c.vr0, c.vl1, c.vr1, c.vl2, c.vr2}) out << ',' << shortest_text(v);
-    out << ",\"" << label_of(f, c) << "\"," << r.runs.size();
-    put(mean_sem(values_of(r, &PairedRun::cost)));
-    const ControllerRuns* paper = find_runs(f.runs, r.configuration, kPaperController);
-    if (paper != nullptr && paper != &r) {
-      const PairedComparison p = compare_costs(r, *paper);
+    out << ",\"" << label_of(f, c) << "\"," << row.runs->runs.size();
+    put(row.cost);
+    if (row.vs_paper) {
+      const PairedComparison& p = *row.vs_paper;
       out << ',' << shortest_text(p.ratio.ratio) << ',' << shortest_text(p.ratio.lo) << ','
           << shortest_text(p.ratio.hi) << ',' << shortest_text(p.wilcoxon.p_value);
     } else {
       out << ",,,,";
     }
-    put(mean_sem(values_of(r, &PairedRun::pc)));
-    put(mean_sem(values_of(r, &PairedRun::u)));
-    std::vector<double> pc_1800;
-    for (const PairedRun& run : r.runs) {
-      if (run.pc_1800) pc_1800.push_back(*run.pc_1800);
-    }
-    put(mean_sem(pc_1800));
+    put(row.pc);
+    put(row.u);
+    put(row.pc_1800);
     out << '\n';
   }
   return out.str();
