@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -41,6 +42,8 @@ constexpr int kThreads = 2;
 struct StoredJob {
   int64_t id = 0;
   std::string key;
+  uint64_t seed = 0;
+  std::vector<double> coordinates;  // a method search's candidate, in space order
   double cost = 0, d = 0, u = 0, pc = 0;
   int64_t steps = 0, sim_version = 0;
   json groups;                              // {"d": [...], "u": [...], "pc": [...]}
@@ -70,6 +73,14 @@ Sample read_sample(const std::filesystem::path& path) {
     job.key = text[0][1];
     job.groups = json::parse(text[0][2]);
     const std::string where = " WHERE job_id = " + std::to_string(job.id);
+    job.seed = std::stoull(db.rows("SELECT seed FROM jobs WHERE id = " + text[0][0])[0][0]);
+    if (sample.spec.adaptive()) {
+      std::string columns;
+      for (const SpaceField& f : sample.spec.space) {
+        columns += (columns.empty() ? "\"" : ", \"") + f.axis.column + "\"";
+      }
+      job.coordinates = db.reals("SELECT " + columns + " FROM jobs WHERE id = " + text[0][0])[0];
+    }
     const auto r = db.reals("SELECT cost, d, u, pc, steps, sim_version FROM results" + where).at(0);
     job.cost = r[0], job.d = r[1], job.u = r[2], job.pc = r[3];
     job.steps = static_cast<int64_t>(r[4]), job.sim_version = static_cast<int64_t>(r[5]);
@@ -82,6 +93,21 @@ Sample read_sample(const std::filesystem::path& path) {
   return sample;
 }
 
+// The job behind a stored row: a grid's by its key; a method search's (which enumerates none)
+// from its candidate's stored coordinates, as the coordinator makes it. Unset when no job of
+// the stored spec has this key.
+std::optional<Job> stored_job(const Sample& sample, const std::map<std::string, Job>& by_key,
+                              const StoredJob& s) {
+  if (sample.spec.adaptive()) {
+    Job job{s.id, {}, s.seed};
+    for (double x : s.coordinates) job.values.push_back(Value::of(Decimal::from_double(x)));
+    return job;
+  }
+  const auto it = by_key.find(s.key);
+  if (it == by_key.end()) return std::nullopt;
+  return it->second;
+}
+
 // Runs every sampled job of `sample` on kThreads threads; results in sample order.
 std::vector<sim::RunResult> rerun(const Sample& sample) {
   std::map<std::string, Job> by_key;
@@ -90,11 +116,11 @@ std::vector<sim::RunResult> rerun(const Sample& sample) {
   std::atomic<size_t> next{0};
   auto work = [&] {
     for (size_t i = next++; i < sample.jobs.size(); i = next++) {
-      const auto it = by_key.find(sample.jobs[i].key);
-      if (it == by_key.end()) continue;  // reported by the caller (steps stay 0)
+      const std::optional<Job> job = stored_job(sample, by_key, sample.jobs[i]);
+      if (!job) continue;  // reported by the caller (steps stay 0)
       sim::RunOptions options;
       options.series_every = sample.spec.series_every;
-      results[i] = sim::run(job_scenario(sample.spec, it->second), it->second.seed, options);
+      results[i] = sim::run(job_scenario(sample.spec, *job), job->seed, options);
     }
   };
   std::vector<std::thread> threads;
@@ -156,6 +182,26 @@ TEST(PublishedResults, PaperGridSampleReproducesBitForBit) {
 
 TEST(PublishedResults, PaperValidationSampleReproducesBitForBit) {
   check_database("paper-validation.db", true);
+}
+
+// The six-parameter study (docs/results/controller-6d): its method searches, whose jobs come
+// from the strategy's stored candidates, and the confirmation and generalisation grids.
+TEST(PublishedResults, HeadlineSearchSampleReproducesBitForBit) {
+  check_database("controller-6d/headline-cmaes.db", false);
+}
+
+TEST(PublishedResults, ComparisonSearchSamplesReproduceBitForBit) {
+  for (const char* method : {"cmaes", "race", "random"}) {
+    check_database(("controller-6d/compare-" + std::string(method) + ".db").c_str(), false);
+  }
+}
+
+TEST(PublishedResults, ConfirmationSampleReproducesBitForBit) {
+  check_database("controller-6d/confirmation.db", true);
+}
+
+TEST(PublishedResults, GeneralisationSampleReproducesBitForBit) {
+  check_database("controller-6d/generalisation.db", true);
 }
 
 }  // namespace
