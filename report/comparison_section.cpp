@@ -197,11 +197,12 @@ void generalisation_verdicts(std::ostream& md, const ComparisonFindings& f,
      << shortest_text(kPcSlackPoints) << " point, " << shortest_text(kPcSlackErrors)
      << " standard errors of the difference).\n\n";
   for (const ComparisonFindings::Best& b : f.bests) {
-    int checked = 0;
+    int present = 0, checked = 0;
     std::vector<std::string> failed;
     for (const std::string& config : configs) {
       const ControllerRuns* x = find_runs(f.runs, config, b.controller);
       const ControllerRuns* paper = find_runs(f.runs, config, kPaperController);
+      if (x != nullptr) ++present;
       if (x == nullptr || paper == nullptr) continue;
       const std::optional<PcCheck> check = pc_1800_check(*x, *paper);
       if (!check) continue;
@@ -213,7 +214,9 @@ void generalisation_verdicts(std::ostream& md, const ComparisonFindings& f,
       }
     }
     md << "- " << b.label << ": ";
-    if (checked == 0) {
+    if (present == 0) {
+      md << "not in this database.\n";
+    } else if (checked == 0) {
       md << "no configuration holds both it and P with a row at 1800 s.\n";
     } else if (failed.empty()) {
       md << "**holds** in all " << count_text(checked, "configuration", "configurations") << ".\n";

@@ -96,6 +96,9 @@ TEST(PublishedReport, ReadmeCommandRebuildsCellsAndValidationCsv) {
 TEST(PublishedReport, ReadmeCommandRebuildsTheSixParameterConfirmation) {
   const std::vector<std::string> args = command_with(
       {"report ", "--db docs/results/controller-6d/headline-cmaes.db ",
+       "--db docs/results/controller-6d/compare-cmaes.db ",
+       "--db docs/results/controller-6d/compare-race.db ",
+       "--db docs/results/controller-6d/compare-random.db ",
        "--db docs/results/controller-6d/confirmation.db ",
        "--db docs/results/controller-6d/generalisation.db ", "--out docs/results/controller-6d "});
   ASSERT_FALSE(args.empty()) << "README.md has no report command over the six-parameter study";

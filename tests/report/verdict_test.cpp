@@ -483,5 +483,26 @@ TEST(Verdicts, GeneralisationHoldsWithinOnePointAtEighteenHundredSeconds) {
       << fails;
 }
 
+TEST(Verdicts, GeneralisationWithoutAMethodsAnswerSaysSo) {
+  // The database holds P and another controller, not the method's answer.
+  TempDir dir;
+  tiny_method_best(dir);
+  const sim::Controller other{-0.7, -1, 1, -1, -0.6, -1};
+  const std::string md = comparison_report(
+      dir,
+      comparison_spec({kPaperController, other}, R"([{"field": "groups", "values": [2, 3]}])", 4,
+                      1800),
+      [&](const Spec& spec, const Job& job) {
+        Written w;
+        w.pc = 0.99;
+        for (int k = 0; k <= 3; ++k) {
+          w.series.push_back(
+              {600.0 * k, 10, 1, 0.99, std::vector<double>(job_scenario(spec, job).groups, 0.99)});
+        }
+        return w;
+      });
+  EXPECT_NE(md.find("- best of tiny-random: not in this database.\n"), std::string::npos) << md;
+}
+
 }  // namespace
 }  // namespace swarmgrid
