@@ -13,8 +13,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -64,7 +64,7 @@ Sample read_sample(const std::filesystem::path& path) {
   const int64_t k = n / kSampleSize;
   for (int64_t i = 0; i < kSampleSize; ++i) {
     const auto text = db.rows(
-        "SELECT j.id, j.key, r.groups_json FROM jobs j JOIN results r ON r.job_id = j.id "
+        "SELECT j.id, j.key, r.groups_json, j.seed FROM jobs j JOIN results r ON r.job_id = j.id "
         "ORDER BY j.id LIMIT 1 OFFSET " +
         std::to_string(i * k));
     if (text.empty()) throw std::runtime_error("job at position " + std::to_string(i * k));
@@ -73,7 +73,7 @@ Sample read_sample(const std::filesystem::path& path) {
     job.key = text[0][1];
     job.groups = json::parse(text[0][2]);
     const std::string where = " WHERE job_id = " + std::to_string(job.id);
-    job.seed = std::stoull(db.rows("SELECT seed FROM jobs WHERE id = " + text[0][0])[0][0]);
+    job.seed = std::stoull(text[0][3]);
     if (sample.spec.adaptive()) {
       std::string columns;
       for (const SpaceField& f : sample.spec.space) {
