@@ -600,16 +600,21 @@ async function refreshMethod(o) {
   $('grid-row').hidden = !!o.spec.method;  // a method search has a space, not a grid
   if (!o.spec.method) return;
   const rows = await api('/best');
+  const answer = rows.find((r) => r.strategy_best);
   $('method-note').textContent = o.spec.method.name + ' · budget ' + o.spec.method.budget.toLocaleString('en-US') +
-    ' simulations · ' + rows.length + ' candidates with results';
+    ' simulations · ' + rows.length + ' candidates with results' + (answer ? ' · answer #' + answer.candidate : '');
   const space = (o.spec.space || []).map((f) => f.field.replace('controller.', ''));
   const t = $('candidates');
   const cols = ['candidate', 'generation', ...space, 'n', 'ln_mean_cost', 'sem_cost'];
   t.replaceChildren(el('thead', {}, el('tr', {}, ...cols.map((c) => el('th', {class: 'num', text: c.replaceAll('_', ' ')})))));
   const body = el('tbody');
-  for (const r of rows.slice(0, 50)) {
-    const tr = el('tr', {class: r.strategy_best ? 'selected' : '', 'data-candidate': r.candidate});
-    for (const c of cols) tr.append(el('td', {class: 'num', text: typeof r[c] === 'number' && c !== 'candidate' && c !== 'generation' && c !== 'n' ? num(r[c], 5) : String(r[c] ?? '–')}));
+  // The 50 lowest means, and the strategy's answer first when it is not among them (a
+  // CMA-ES incumbent with hundreds of seeds can rank below lucky candidates with few).
+  const shown = rows.slice(0, 50);
+  if (answer && !shown.includes(answer)) shown.unshift(answer);
+  for (const r of shown) {
+    const tr = el('tr', {class: r.strategy_best ? 'answer' : '', 'data-candidate': r.candidate});
+    for (const c of cols) tr.append(el('td', {class: 'num', text: typeof r[c] === 'number' && c !== 'candidate' && c !== 'generation' && c !== 'n' ? num(r[c], c === 'sem_cost' ? 3 : 5) : String(r[c] ?? '–')}));
     body.append(tr);
   }
   t.append(body);

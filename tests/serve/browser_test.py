@@ -9,7 +9,8 @@ reload). Then it reads the numbers out of the DOM and requires them to equal
 and checks its table against `swarmgrid query jobs`, sorts it, opens a job's series and
 snapshot, checks the provenance shows the endpoint the coordinator bound, and saves a screenshot
 (OUT/dashboard.png) as the test's artifact. Last, a small CMA-ES search is run and served: its
-method panel must list every stored strategy step with the numbers of /api/db/0/strategy
+method panel must list every stored strategy step with the numbers of /api/db/0/strategy and
+mark the strategy's answer among its candidates
 (OUT/dashboard-method.png).
 
 usage: browser_test.py --swarmgrid BUILD/swarmgrid --out DIR
@@ -178,6 +179,19 @@ def serve_url(start, tmp, db, log):
 def close(a, b):
     """The page prints 3 or 4 significant digits: equal to that precision."""
     return abs(a - b) <= 5e-3 * max(abs(a), abs(b), 1e-300)
+
+
+def check_candidates_table(driver, url):
+    """The candidates table marks the strategy's answer, the row `query best` flags."""
+    with urllib.request.urlopen(url + "api/db/0/best") as r:
+        answers = [row["candidate"] for row in json.load(r) if row["strategy_best"]]
+    check(len(answers) == 1, "the API names %d answers" % len(answers))
+    wait_for("the candidates table", lambda: driver.js(
+        "return document.querySelectorAll('#candidates tbody tr').length;"))
+    marked = driver.js("return [...document.querySelectorAll('#candidates tbody tr.answer')].map((r) => Number(r.dataset.candidate));")
+    check(marked == answers, "the candidates table marks %s as the answer, the API %s" % (marked, answers))
+    check(("answer #%d" % answers[0]) in driver.js("return document.getElementById('method-note').textContent;"),
+          "the method note does not name the answer #%d" % answers[0])
 
 
 def check_strategy_panel(driver, url):
@@ -370,6 +384,7 @@ def main():
         method_url = serve_url(lambda cmd, log: start([exe, *cmd], log), tmp, method_db, "serve-method.log")
         driver.get(method_url)
         check_strategy_panel(driver, method_url)
+        check_candidates_table(driver, method_url)
         time.sleep(0.3)
         shot = os.path.join(args.out, "dashboard-method.png")
         driver.screenshot(shot)

@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """Takes docs/dashboard.png: `swarmgrid serve` on a database, the best cell clicked, its first
-seed's snapshot strip rendered, the page captured by Debian's headless Chromium.
+seed's snapshot strip rendered, the page captured by Debian's headless Chromium. With
+`--view method` (docs/dashboard-method.png, on a method search) it waits for the method panel's
+strategy table instead and captures the page as it opens.
 
-usage: dashboard_screenshot.py --swarmgrid BUILD/swarmgrid --db FILE --out FILE.png
+usage: dashboard_screenshot.py --swarmgrid BUILD/swarmgrid --db FILE --out FILE.png [--view method]
 """
 
 import argparse
@@ -24,6 +26,7 @@ def main():
     ap.add_argument("--db", required=True)
     ap.add_argument("--out", required=True)
     ap.add_argument("--at", default="0, 300, 2400")
+    ap.add_argument("--view", choices=("cell", "method"), default="cell")
     args = ap.parse_args()
     log = tempfile.NamedTemporaryFile("w+", suffix=".log", delete=False)
     serve = subprocess.Popen([args.swarmgrid, "serve", "--db", args.db, "--bind", "127.0.0.1:0"],
@@ -38,6 +41,13 @@ def main():
         wait_for("chromedriver", lambda: socket.socket().connect_ex(("127.0.0.1", dport)) == 0)
         driver = WebDriver(dport)
         driver.get(url)
+        if args.view == "method":
+            wait_for("the strategy table", lambda: driver.js(
+                "return document.querySelectorAll('#strategy-states tbody tr').length;"))
+            time.sleep(0.5)
+            driver.screenshot(args.out)
+            print("wrote", args.out)
+            return 0
         wait_for("the heatmap", lambda: driver.js("return !!document.querySelector('#heatmap .best-mark');"))
         best = driver.js("const b = document.querySelector('#heatmap .best-mark'); return [b.dataset.ix, b.dataset.iy];")
         driver.click("#heatmap rect.cell[data-ix='%s'][data-iy='%s']" % tuple(best))
