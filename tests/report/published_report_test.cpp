@@ -1,8 +1,9 @@
 // The README's report commands, run as a new user runs them on a fresh clone, rebuild the
 // committed CSVs byte for byte: cells.csv and validation.csv of the paper, confirmation.csv and
-// generalisation.csv of the six-parameter study. The command is read from README.md
-// itself, and its input files are copied into a temp directory first, so that nothing in the
-// repository is written.
+// generalisation.csv of the six-parameter study, and its follow-up's generalisation.csv (that
+// command is in the study's README). The commands are read from the READMEs themselves, and
+// their input files are copied into a temp directory first, so that nothing in the repository
+// is written.
 
 #include <gtest/gtest.h>
 
@@ -22,10 +23,10 @@ namespace fs = std::filesystem;
 
 const fs::path kSource = SWARMGRID_SOURCE_DIR;
 
-// The words of each of the README's `build/swarmgrid report ...` commands (continuation lines
+// The words of each `build/swarmgrid report ...` command of a README (continuation lines
 // joined), without the executable.
-std::vector<std::vector<std::string>> readme_report_commands() {
-  std::istringstream readme(test::read_file(kSource / "README.md"));
+std::vector<std::vector<std::string>> readme_report_commands(const fs::path& readme_path) {
+  std::istringstream readme(test::read_file(kSource / readme_path));
   std::vector<std::vector<std::string>> commands;
   std::string command;
   for (std::string line; std::getline(readme, line);) {
@@ -72,9 +73,10 @@ void expect_rebuilds(const std::vector<std::string>& args, const std::vector<std
   }
 }
 
-// The README command whose words contain every one of `parts`; empty when there is none.
-std::vector<std::string> command_with(const std::vector<const char*>& parts) {
-  for (const auto& args : readme_report_commands()) {
+// The command of `readme` whose words contain every one of `parts`; empty when there is none.
+std::vector<std::string> command_with(const std::vector<const char*>& parts,
+                                      const fs::path& readme = "README.md") {
+  for (const auto& args : readme_report_commands(readme)) {
     const std::string text = joined(args);
     if (std::all_of(parts.begin(), parts.end(),
                     [&](const char* p) { return text.find(p) != std::string::npos; })) {
@@ -104,6 +106,17 @@ TEST(PublishedReport, ReadmeCommandRebuildsTheSixParameterConfirmation) {
   ASSERT_FALSE(args.empty()) << "README.md has no report command over the six-parameter study";
   expect_rebuilds(args, {"docs/results/controller-6d/confirmation.csv",
                          "docs/results/controller-6d/generalisation.csv"});
+}
+
+// The follow-up on R's generalisation has its own report, its command in the study's README.
+TEST(PublishedReport, StudyReadmeCommandRebuildsTheFollowUp) {
+  const std::vector<std::string> args =
+      command_with({"report ", "--db docs/results/controller-6d/compare-race.db ",
+                    "--db docs/results/controller-6d/generalisation-r.db ",
+                    "--out docs/results/controller-6d/followup-r "},
+                   "docs/results/controller-6d/README.md");
+  ASSERT_FALSE(args.empty()) << "docs/results/controller-6d/README.md has no follow-up command";
+  expect_rebuilds(args, {"docs/results/controller-6d/followup-r/generalisation.csv"});
 }
 
 }  // namespace

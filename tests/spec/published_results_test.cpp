@@ -202,6 +202,7 @@ TEST(PublishedResults, ConfirmationSampleReproducesBitForBit) {
 
 TEST(PublishedResults, GeneralisationSampleReproducesBitForBit) {
   check_database("controller-6d/generalisation.db", true);
+  check_database("controller-6d/generalisation-r.db", true);
 }
 
 }  // namespace
