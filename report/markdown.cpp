@@ -44,6 +44,7 @@ void header(std::ostream& md, const ReportOptions& o) {
   for (const std::string& p : o.dbs) md << " --db " << shown(p);
   md << " --out " << shown(o.out_dir);
   if (!o.notes_file.empty()) md << " --notes " << shown(o.notes_file);
+  if (!o.snapshots) md << " --no-snapshots";
   md << "\n```\n\n";
 }
 

@@ -239,6 +239,20 @@ TEST(Report, CellsCsvEqualsAnSqlAggregate) {
   EXPECT_NE(slurp(out.file("r/report.md")).find("not in these databases"), std::string::npos);
 }
 
+// The header's command regenerates the same files: an option that changes what is written
+// (here --no-snapshots, without which the report would add snapshots.png) is repeated.
+TEST(Report, RegenerateCommandRepeatsTheSnapshotsOption) {
+  TempDir out;
+  ReportOptions o = quick_options({dbs().grid}, out.file("r"));
+  o.snapshots = false;
+  write_report(o);
+  const std::string md = slurp(out.file("r/report.md"));
+  const std::string command = md.substr(md.find("swarmgrid report --db"));
+  EXPECT_NE(command.substr(0, command.find('\n')).find(" --no-snapshots"), std::string::npos)
+      << command.substr(0, command.find('\n'));
+  EXPECT_FALSE(fs::exists(out.file("r/snapshots.png")));
+}
+
 // The best-cell row weighs the paper's cell against the best one with the cells' standard
 // errors: recomputed here with SQL on a grid that holds (−0.7, −1.0) and a neighbour.
 TEST(Report, BestCellRowWeighsThePaperCellByItsStandardError) {
