@@ -247,6 +247,7 @@ TEST(Report, RegenerateCommandRepeatsTheSnapshotsOption) {
   o.snapshots = false;
   write_report(o);
   const std::string md = slurp(out.file("r/report.md"));
+  EXPECT_EQ(md.rfind("# swarmgrid reproduction of the paper\n", 0), 0u);  // a grid only
   const std::string command = md.substr(md.find("swarmgrid report --db"));
   EXPECT_NE(command.substr(0, command.find('\n')).find(" --no-snapshots"), std::string::npos)
       << command.substr(0, command.find('\n'));

@@ -441,6 +441,13 @@ TEST(Verdicts, BetterThanThePaperNeedsPBelowOnePercent) {
       << unclear;
 }
 
+TEST(Verdicts, ReportWithAComparisonIsTitledBeyondThePaper) {
+  const std::string md = confirmation_report([](double p) { return p; });
+  EXPECT_EQ(
+      md.rfind("# swarmgrid report: controller searches and comparisons beyond the paper\n", 0), 0u)
+      << md.substr(0, 120);
+}
+
 TEST(Verdicts, MirrorThatScoresDifferentlyIsAsymmetric) {
   TempDir dir;
   const sim::Controller b = tiny_method_best(dir);
