@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -32,9 +33,11 @@ using test::SqlFile;
 
 const std::filesystem::path kResults = std::filesystem::path(SWARMGRID_SOURCE_DIR) / "docs/results";
 
-// The sample, fixed before looking at any stored value: of the N jobs ordered by id, the 10 at
-// positions 0, k, 2k, … 9k with k = N / 10 (integer division). It spans every axis of both
-// presets' enumeration orders without choosing jobs by their results.
+// The sample, fixed before looking at any stored value: of the N jobs with a result ordered by
+// id, the 10 at positions floor(frac(i · g) · N), i = 0 … 9, g = (√5 − 1) / 2 (the golden-ratio
+// sequence). Unlike every (N/10)-th job, which in a mixed-radix enumeration lands on the first
+// seed and the first value of the inner axes every time, it reaches seeds, bollards and
+// off-diagonal cells of every committed database, without choosing jobs by their results.
 constexpr int64_t kSampleSize = 10;
 // Jobs run concurrently: CI has 2 cores.
 constexpr int kThreads = 2;
@@ -60,14 +63,16 @@ Sample read_sample(const std::filesystem::path& path) {
   const SqlFile db(path);
   Sample sample;
   sample.spec = parse_spec(json::parse(db.rows("SELECT spec_json FROM searches")[0][0]));
-  const int64_t n = db.scalar("SELECT count(*) FROM jobs");
-  const int64_t k = n / kSampleSize;
+  const int64_t n = db.scalar("SELECT count(*) FROM jobs j JOIN results r ON r.job_id = j.id");
+  const double g = (std::sqrt(5.0) - 1) / 2;
   for (int64_t i = 0; i < kSampleSize; ++i) {
+    const double frac = static_cast<double>(i) * g - std::floor(static_cast<double>(i) * g);
+    const auto position = static_cast<int64_t>(frac * static_cast<double>(n));
     const auto text = db.rows(
         "SELECT j.id, j.key, r.groups_json, j.seed FROM jobs j JOIN results r ON r.job_id = j.id "
         "ORDER BY j.id LIMIT 1 OFFSET " +
-        std::to_string(i * k));
-    if (text.empty()) throw std::runtime_error("job at position " + std::to_string(i * k));
+        std::to_string(position));
+    if (text.empty()) throw std::runtime_error("job at position " + std::to_string(position));
     StoredJob job;
     job.id = std::stoll(text[0][0]);
     job.key = text[0][1];
