@@ -50,9 +50,10 @@ FriedmanResult friedman_test(const Eigen::MatrixXd& blocks_by_treatment);
 std::vector<bool> race_survivors(const Eigen::MatrixXd& blocks_by_treatment, double confidence);
 
 // The paired Wilcoxon signed-rank test of x against y (two-sided). Zero differences are
-// dropped (Wilcoxon's convention, as R). Exact null distribution when n <= 50 and no |d| ties;
-// otherwise the normal approximation with the tie correction of the variance and the
-// continuity correction (as R's wilcox.test with correct = TRUE).
+// dropped (Wilcoxon's convention). Exact null distribution of the remaining n when n <= 50 and
+// no |d| ties; otherwise the normal approximation with the tie correction of the variance and
+// the continuity correction (R's wilcox.test with correct = TRUE). R differs at the edges: it
+// is exact only for n < 50 and falls back to the approximation whenever a zero was dropped.
 struct WilcoxonResult {
   int64_t n = 0;       // non-zero differences
   double w_plus = 0;   // sum of the ranks of positive differences x - y
