@@ -247,6 +247,59 @@ Axis parse_zip_axis(const json& a, const std::string& where, const sim::Scenario
   return axis;
 }
 
+// Fields whose valid values depend on each other (sim::validate): the bollards must fit the
+// arena. Every other field is valid or not on its own, which check_values has seen.
+bool coupled_field(const std::string& field) {
+  return field == "arena" || field == "bollards" || field == "bollard_radius" ||
+         field == "bollard_circle";
+}
+
+// Each value is valid alone, but together (a zipped tuple, or values of two axes) they may
+// not be: every combination of the axes that set coupled fields must make a valid scenario,
+// so that no job of an accepted spec fails for its scenario. Checked combination by
+// combination, up to a bound that no real search approaches.
+constexpr int64_t kMaxCoupledCombinations = 1000000;
+
+void check_coupled_axes(const std::vector<Axis>& axes, const sim::Scenario& base) {
+  std::vector<const Axis*> coupled;
+  int64_t combinations = 1;
+  for (const Axis& axis : axes) {
+    const bool any = std::any_of(axis.fields.begin(), axis.fields.end(),
+                                 [](const AxisField& f) { return coupled_field(f.field); });
+    if (!any) continue;
+    coupled.push_back(&axis);
+    combinations *= static_cast<int64_t>(axis.size());
+    if (combinations > kMaxCoupledCombinations) {
+      fail("spec axes that set arena and bollard fields give more than " +
+           std::to_string(kMaxCoupledCombinations) +
+           " combinations to check; sweep fewer of them together.");
+    }
+  }
+  if (coupled.empty() || (coupled.size() == 1 && !coupled.front()->zipped())) return;
+  std::vector<size_t> at(coupled.size(), 0);
+  for (int64_t c = 0; c < combinations; ++c) {
+    json overrides = json::object();
+    std::string where;
+    for (size_t a = 0; a < coupled.size(); ++a) {
+      for (const AxisField& f : coupled[a]->fields) {
+        const Value& v = f.values[at[a]];
+        set_scenario_field(overrides, f.field, value_json(v, f.kind));
+        where += (where.empty() ? "" : ", ") + f.field + "=" + v.str();
+      }
+    }
+    try {
+      (void)scenario_from_json(overrides, base);
+    } catch (const std::invalid_argument& e) {
+      fail("spec axes combine into an invalid scenario where " + where + ": " + e.what());
+    }
+    // Next combination: the last coupled axis fastest, as jobs are enumerated.
+    for (size_t a = coupled.size(); a-- > 0;) {
+      if (++at[a] < coupled[a]->size()) break;
+      at[a] = 0;
+    }
+  }
+}
+
 // The axes in spec order, each field swept once, with their column names.
 std::vector<Axis> parse_axes(const json& axes, const sim::Scenario& base) {
   if (!axes.is_array()) fail("spec key axes must be a list, not " + describe(axes) + ".");
@@ -270,6 +323,7 @@ std::vector<Axis> parse_axes(const json& axes, const sim::Scenario& base) {
     }
     out.push_back(std::move(axis));
   }
+  check_coupled_axes(out, base);
   assign_columns(out);
   return out;
 }

@@ -122,6 +122,14 @@ TEST(Spec, EveryInvalidFieldIsNamed) {
        "spec key axes[0].zip lists (100, 3) twice"},
       {R"({"axes": [{"field": "arena", "values": [100], "column": "seed"}]})",
        "spec key axes[0].column \"seed\""},
+      // Each value valid alone, the combination not: bollards do not fit a 14 cm arena.
+      {R"({"axes": [{"field": "arena", "values": [200, 14]},
+                    {"field": "bollards", "values": [false, true]}]})",
+       "spec axes combine into an invalid scenario where arena=14, bollards=true: "
+       "bollard_radius must be positive and at most a quarter of the arena side"},
+      {R"({"axes": [{"zip": [{"field": "arena", "values": [200, 14]},
+                             {"field": "bollards", "values": [true, true]}]}]})",
+       "spec axes combine into an invalid scenario where arena=14, bollards=true"},
       {R"({"series_every": -1})", "spec key series_every"},
       {R"({"series_every": 0.05})", "spec key series_every"},
       {R"({"series_every": "often"})", "spec key series_every must be a number"},
@@ -185,6 +193,18 @@ TEST(Spec, JobEnumerationOrderAndKeys) {
   EXPECT_EQ(sc.controller.vr2, 1.0);
   EXPECT_EQ(sc.groups, 2);
   EXPECT_EQ(job_scenario_json(s, jobs[11].values)["controller"]["vl2"], 0.5);
+}
+
+// A small arena is fine without bollards (the bollard fields are then never read), also swept
+// beside other axes; only a combination with bollards on is refused (EveryInvalidFieldIsNamed).
+TEST(Spec, SmallArenaWithoutBollardsIsAcceptedBesideOtherAxes) {
+  const Spec s = parse_spec(nlohmann::json::parse(R"({
+    "name": "small", "scenario": {"groups": 1, "robots_per_group": 1, "duration": 1.0},
+    "axes": [{"field": "arena", "values": [200, 14]},
+             {"field": "bollards", "values": [false]},
+             {"field": "bollard_radius", "values": [3.7, 3.5]}],
+    "seeds": 1})"));
+  for (const Job& job : enumerate_jobs(s)) EXPECT_NO_THROW(job_scenario(s, job));
 }
 
 TEST(Spec, ZippedAxesAdvanceTogether) {

@@ -52,6 +52,8 @@ void write_inputs(const TempDir& dir) {
     {"field": "groups", "values": []}]})");
   write_file(dir / "zip-lengths.json", R"({"name": "x", "seeds": 1, "axes": [{"zip": [
     {"field": "groups", "values": [2, 3]}, {"field": "arena", "values": [100]}]}]})");
+  write_file(dir / "small-with-bollards.json", R"({"name": "x", "seeds": 1, "axes": [
+    {"field": "arena", "values": [200, 14]}, {"field": "bollards", "values": [false, true]}]})");
   std::filesystem::create_directory(dir / "adir");
   write_file(dir / "notes.txt", "not a database\n");
 }
@@ -235,6 +237,11 @@ std::vector<Case> cases() {
       {{"run", "--spec", "zero-step.json", "--db", "x.db"},
        2,
        "swarmgrid: spec file zero-step.json: spec key axes[0].step must not be zero."},
+      {{"run", "--spec", "small-with-bollards.json", "--db", "x.db"},
+       2,
+       "swarmgrid: spec file small-with-bollards.json: spec axes combine into an invalid "
+       "scenario where arena=14, bollards=true: bollard_radius must be positive and at most a "
+       "quarter of the arena side, not 3.7."},
       {{"coordinator", "--preset", "nope", "--db", "x.db", "--bind", "ipc://$DIR/c.sock"},
        2,
        "swarmgrid: unknown preset \"nope\"; `swarmgrid presets` lists them."},
