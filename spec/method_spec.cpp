@@ -72,6 +72,32 @@ void parse_bounds(const json& s, const std::string& where, const sim::Scenario& 
   }
 }
 
+// Every corner of the box over the space's coupled fields must be a valid scenario. That
+// covers the whole box: sim::validate's bollard limits are multilinear in arena,
+// bollard_radius and bollard_circle, and such a function is largest at a corner.
+void check_coupled_corners(const std::vector<SpaceField>& space, const sim::Scenario& base) {
+  std::vector<const SpaceField*> coupled;
+  for (const SpaceField& f : space) {
+    if (coupled_field(f.axis.field)) coupled.push_back(&f);
+  }
+  if (coupled.size() < 2) return;  // one field alone: parse_bounds checked both its bounds
+  for (size_t corner = 0; corner < (size_t{1} << coupled.size()); ++corner) {
+    json overrides = json::object();
+    std::string where;
+    for (size_t k = 0; k < coupled.size(); ++k) {
+      const double v = (corner >> k) & 1 ? coupled[k]->max : coupled[k]->min;
+      set_scenario_field(overrides, coupled[k]->axis.field, v);
+      where += (where.empty() ? "" : ", ") + coupled[k]->axis.field + "=" +
+               Decimal::from_double(v).str();
+    }
+    try {
+      (void)scenario_from_json(overrides, base);
+    } catch (const std::invalid_argument& e) {
+      fail("spec key space has an invalid corner where " + where + ": " + e.what());
+    }
+  }
+}
+
 // "space": [{field, min, max, column?}, ...], with column names assigned as for axes.
 std::vector<SpaceField> parse_space(const json& space, const sim::Scenario& base,
                                     const std::map<std::string, FieldKind>& fields) {
@@ -100,6 +126,7 @@ std::vector<SpaceField> parse_space(const json& space, const sim::Scenario& base
     columns.push_back(Axis{{f.axis}});
     out.push_back(std::move(f));
   }
+  check_coupled_corners(out, base);
   assign_columns(columns);
   for (size_t i = 0; i < columns.size(); ++i) out[i].axis.column = columns[i].fields[0].column;
   return out;

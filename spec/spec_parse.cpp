@@ -96,4 +96,9 @@ void assign_columns(std::vector<Axis>& axes) {
   }
 }
 
+bool coupled_field(const std::string& field) {
+  return field == "arena" || field == "bollards" || field == "bollard_radius" ||
+         field == "bollard_circle";
+}
+
 }  // namespace swarmgrid::spec_detail

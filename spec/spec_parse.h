@@ -28,6 +28,10 @@ std::string known_fields(const std::map<std::string, FieldKind>& fields);
 void check_keys(const nlohmann::json& object, const std::string& where,
                 std::initializer_list<const char*> allowed);
 
+// Fields whose valid values depend on each other (sim::validate): the bollards must fit the
+// arena. Every other field is valid or not on its own, whatever the others hold.
+bool coupled_field(const std::string& field);
+
 // Gives each field without a column its default name and refuses clashes.
 void assign_columns(std::vector<Axis>& axes);
 

@@ -247,13 +247,6 @@ Axis parse_zip_axis(const json& a, const std::string& where, const sim::Scenario
   return axis;
 }
 
-// Fields whose valid values depend on each other (sim::validate): the bollards must fit the
-// arena. Every other field is valid or not on its own, which check_values has seen.
-bool coupled_field(const std::string& field) {
-  return field == "arena" || field == "bollards" || field == "bollard_radius" ||
-         field == "bollard_circle";
-}
-
 // Each value is valid alone, but together (a zipped tuple, or values of two axes) they may
 // not be: every combination of the axes that set coupled fields must make a valid scenario,
 // so that no job of an accepted spec fails for its scenario. Checked combination by

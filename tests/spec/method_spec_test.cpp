@@ -93,6 +93,17 @@ TEST(MethodSpec, EveryMistakeGetsOneSentence) {
   j["space"][1]["max"] = 1.5;
   EXPECT_NE(refusal(j).find("spec key space[1] bound 1.5 is invalid"), std::string::npos)
       << refusal(j);
+  j = method_json();  // each bound is valid alone, but 10 cm bollards do not fit a 60 cm arena
+  j["scenario"]["bollards"] = true;
+  j["space"][1] = {{"field", "arena"}, {"min", 60}, {"max", 450}};
+  j["space"][2] = {{"field", "bollard_radius"}, {"min", 3}, {"max", 10}};
+  EXPECT_EQ(refusal(j).rfind("spec key space has an invalid corner where arena=60, "
+                             "bollard_radius=10: bollard_circle must be a fraction",
+                             0),
+            0u)
+      << refusal(j);
+  j["space"][2]["max"] = 6;  // 0.4 · 60 + 6 = 60 / 2: every corner fits
+  EXPECT_EQ(refusal(j), "accepted");
   j = method_json();
   j["space"][2]["field"] = "controller.vl0";
   EXPECT_EQ(refusal(j), "spec key space[2].field lists controller.vl0 a second time.");
