@@ -201,36 +201,38 @@ void get_best(Dashboard& d, const httplib::Request& req, httplib::Response& res)
                         [&] { return format_table(query_best(*db.store, top), Format::json); }));
 }
 
-// The cache key of an endpoint's answer: its name and every query parameter, in order.
-std::string query_key(const std::string& name, const Params& params) {
-  std::string key = name;
-  for (const auto& [k, v] : params) key += "&" + k + "=" + v;
-  return key;
-}
-
-void get_heatmap(Dashboard& d, const httplib::Request& req, httplib::Response& res) {
+// An endpoint answered from its query parameters and the stored results: computed by
+// `answer(store, params, version)` once per parameter list (the cache key is the endpoint's
+// name and every parameter, in order) and shared until a result lands.
+template <typename Answer>
+void send_results_query(Dashboard& d, const httplib::Request& req, httplib::Response& res,
+                        const std::string& name, Answer answer) {
   Database& db = database_of(d, req.matches[1]);
   const Params params = params_of(req);
-  const std::string key = query_key("heatmap", params);
+  std::string key = name;
+  for (const auto& [k, v] : params) key += "&" + k + "=" + v;
   std::lock_guard lock(db.mutex);
   refresh(db);
   const std::string version = db.version.results_key();
-  send_json(res, cached_query(db, key, version, [&] {
-              json out = heatmap_json(*db.store, params);
-              out["version"] = version;
-              return dump(out);
-            }));
+  send_json(res,
+            cached_query(db, key, version, [&] { return answer(*db.store, params, version); }));
 }
 
+void get_heatmap(Dashboard& d, const httplib::Request& req, httplib::Response& res) {
+  send_results_query(d, req, res, "heatmap",
+                     [](Store& store, const Params& params, const std::string& version) {
+                       json out = heatmap_json(store, params);
+                       out["version"] = version;
+                       return dump(out);
+                     });
+}
+
+// A step is committed with the jobs of its next batch: the results version covers it.
 void get_strategy(Dashboard& d, const httplib::Request& req, httplib::Response& res) {
-  Database& db = database_of(d, req.matches[1]);
-  const Params params = params_of(req);
-  const std::string key = query_key("strategy", params);
-  std::lock_guard lock(db.mutex);
-  refresh(db);
-  // A step is committed with the jobs of its next batch: the results key covers it.
-  send_json(res, cached_query(db, key, db.version.results_key(),
-                              [&] { return dump(strategy_json(*db.store, params)); }));
+  send_results_query(d, req, res, "strategy",
+                     [](Store& store, const Params& params, const std::string&) {
+                       return dump(strategy_json(store, params));
+                     });
 }
 
 void get_cell(Dashboard& d, const httplib::Request& req, httplib::Response& res) {
