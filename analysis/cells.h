@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "analysis/table.h"
-#include "spec/spec.h"
+#include "search/spec.h"
 #include "store/store.h"
 
 namespace swarmgrid {

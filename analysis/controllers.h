@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "search/spec.h"
 #include "sim/scenario.h"
-#include "spec/spec.h"
 #include "store/store.h"
 #include "strategy/stats.h"
 

@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-#include "spec/spec.h"
+#include "search/spec.h"
 #include "store/store.h"
 
 namespace swarmgrid {

@@ -12,7 +12,7 @@ add_executable(load_bench load_bench.cpp)
 target_link_libraries(load_bench PRIVATE swarmgrid_coordinator)
 # A 10^6-job store for measuring `swarmgrid serve` (docs/dashboard.md, "Measured").
 add_executable(big_store big_store.cpp)
-target_link_libraries(big_store PRIVATE swarmgrid_store swarmgrid_spec swarmgrid_proto
+target_link_libraries(big_store PRIVATE swarmgrid_store swarmgrid_search swarmgrid_proto
                                         swarmgrid_sim nlohmann_json::nlohmann_json)
 # The coordinator's dispatch rate with and without N clients polling a `swarmgrid serve` on the
 # same store (docs/dashboard.md, "Measured").

@@ -17,8 +17,8 @@
 #include <string>
 
 #include "proto/messages.h"
+#include "search/spec.h"
 #include "sim/version.h"
-#include "spec/spec.h"
 #include "store/store.h"
 
 using namespace swarmgrid;

@@ -19,8 +19,8 @@
 #include "bench/no_op_job.h"
 #include "coordinator/coordinator.h"
 #include "proto/messages.h"
+#include "search/spec.h"
 #include "sim/version.h"
-#include "spec/spec.h"
 #include "store/store.h"
 #include "worker/worker.h"
 

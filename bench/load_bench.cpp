@@ -28,8 +28,8 @@
 #include "coordinator/coordinator.h"
 #include "proto/messages.h"
 #include "proto/wire.h"
+#include "search/spec.h"
 #include "sim/version.h"
-#include "spec/spec.h"
 #include "store/store.h"
 
 namespace {

@@ -13,8 +13,8 @@
 #include <string>
 
 #include "proto/messages.h"
+#include "search/spec.h"
 #include "sim/version.h"
-#include "spec/spec.h"
 
 namespace swarmgrid::bench {
 

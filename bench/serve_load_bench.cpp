@@ -25,7 +25,7 @@
 #include "bench/no_op_job.h"
 #include "coordinator/coordinator.h"
 #include "proto/messages.h"
-#include "spec/spec.h"
+#include "search/spec.h"
 #include "store/store.h"
 #include "worker/worker.h"
 

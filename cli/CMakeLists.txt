@@ -20,6 +20,6 @@ add_executable(swarmgrid
 )
 target_link_libraries(swarmgrid PRIVATE swarmgrid_coordinator swarmgrid_worker swarmgrid_serve swarmgrid_report
                                         swarmgrid_render swarmgrid_analysis swarmgrid_store
-                                        swarmgrid_spec swarmgrid_proto swarmgrid_sim
+                                        swarmgrid_search swarmgrid_proto swarmgrid_sim
                                         swarmgrid_common CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(swarmgrid PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "cli/commands.h"
-#include "spec/spec.h"
+#include "search/spec.h"
 
 namespace swarmgrid::cli {
 

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "cli/commands.h"
-#include "spec/json_input.h"
-#include "spec/scenario_json.h"
+#include "search/json_input.h"
+#include "search/scenario_json.h"
 
 namespace swarmgrid::cli {
 namespace {

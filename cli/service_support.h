@@ -18,7 +18,7 @@
 #include "cli/commands.h"
 #include "coordinator/coordinator.h"
 #include "proto/messages.h"
-#include "spec/spec.h"
+#include "search/spec.h"
 #include "store/store.h"
 
 namespace swarmgrid::cli {

@@ -17,8 +17,8 @@
 #include "cli/commands.h"
 #include "cli/scenario_flags.h"
 #include "common/text.h"
+#include "search/scenario_json.h"
 #include "sim/run.h"
-#include "spec/scenario_json.h"
 
 namespace swarmgrid::cli {
 namespace {

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "cli/commands.h"
-#include "spec/scenario_json.h"
-#include "spec/spec.h"
+#include "search/scenario_json.h"
+#include "search/spec.h"
 
 namespace swarmgrid::cli {
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "proto/messages.h"
-#include "spec/spec.h"
+#include "search/spec.h"
 
 namespace swarmgrid::coordinator {
 

@@ -129,7 +129,7 @@ struct Refuse {
 struct Job {
   Lease lease;
   uint64_t seed = 0;
-  nlohmann::json scenario;  // an object in scenario_to_json's form (spec/scenario_json.h)
+  nlohmann::json scenario;  // an object in scenario_to_json's form (search/scenario_json.h)
   double series_every = 0;  // sim::RunOptions::series_every
   friend bool operator==(const Job&, const Job&) = default;
 };

@@ -9,7 +9,7 @@
 
 #include "analysis/validation.h"
 #include "report/options.h"
-#include "spec/spec.h"
+#include "search/spec.h"
 
 namespace swarmgrid {
 

@@ -16,7 +16,7 @@ add_library(swarmgrid_serve STATIC api.cpp http.cpp routes.cpp server.cpp snapsh
                                    ${SERVE_ASSETS_CPP})
 target_include_directories(swarmgrid_serve PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarmgrid_serve PRIVATE swarmgrid_render swarmgrid_analysis swarmgrid_store
-                                              swarmgrid_spec swarmgrid_strategy swarmgrid_sim
+                                              swarmgrid_search swarmgrid_strategy swarmgrid_sim
                                               swarmgrid_common
                                               PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
                                               Threads::Threads)

@@ -2,5 +2,5 @@
 add_library(swarmgrid_store STATIC convergence.cpp reads.cpp schema.cpp serve_reads.cpp statement.cpp
                                    store.cpp store_file.cpp writes.cpp)
 target_include_directories(swarmgrid_store PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarmgrid_store PUBLIC swarmgrid_spec swarmgrid_sim
+target_link_libraries(swarmgrid_store PUBLIC swarmgrid_search swarmgrid_sim
                                       PRIVATE swarmgrid_common SQLite::SQLite3)

@@ -9,7 +9,7 @@
 
 #include <string>
 
-#include "spec/spec.h"
+#include "search/spec.h"
 #include "store/statement.h"
 
 namespace swarmgrid::store_sql {
@@ -26,7 +26,7 @@ std::string quote_ident(const std::string& name);
 //               command line, host, pid, how many jobs it added and requeued, and the
 //               endpoint it bound (ZMQ_LAST_ENDPOINT; NULL when it served none, or in runs
 //               made before version 2).
-//   jobs        one row per (cell, seed): id (stable), key (the job identity, spec/jobs.cpp),
+//   jobs        one row per (cell, seed): id (stable), key (the job identity, search/jobs.cpp),
 //               one column per swept field (see bind_axis_value), seed, state (pending, leased,
 //               done, failed), attempts, lease_holder, leased_at, the last error, added_by_run.
 //   results     at most one row per job: cost, d, u, pc at the end of the run, groups_json

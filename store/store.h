@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "search/spec.h"
 #include "sim/run.h"
-#include "spec/spec.h"
 #include "store/format.h"
 
 struct sqlite3;

@@ -5,14 +5,14 @@ include(GoogleTest)
 #
 # Every test carries the label of its suite, so that one suite runs alone (layout_labels fails
 # when a label named here or in the docs selects no test):
-#   ctest -L common     ctest -L sim        ctest -L spec       ctest -L store
+#   ctest -L common     ctest -L sim        ctest -L search     ctest -L store
 #   ctest -L analysis   ctest -L proto      ctest -L report     ctest -L cli
 #   ctest -L service    ctest -L faults     ctest -L security   ctest -L fuzz
 #   ctest -L deploy     ctest -L layout
 add_subdirectory(support)
 add_subdirectory(common)
 add_subdirectory(sim)
-add_subdirectory(spec)
+add_subdirectory(search)
 add_subdirectory(store)
 add_subdirectory(analysis)
 add_subdirectory(proto)

@@ -3,4 +3,4 @@
 add_library(swarmgrid_worker STATIC pool.cpp worker.cpp)
 target_include_directories(swarmgrid_worker PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarmgrid_worker PUBLIC swarmgrid_proto Threads::Threads
-                                       PRIVATE swarmgrid_spec swarmgrid_sim)
+                                       PRIVATE swarmgrid_search swarmgrid_sim)

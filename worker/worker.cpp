@@ -18,9 +18,9 @@
 #include "proto/endpoint.h"
 #include "proto/sim_result.h"
 #include "proto/wire.h"
+#include "search/scenario_json.h"
 #include "sim/run.h"
 #include "sim/version.h"
-#include "spec/scenario_json.h"
 #include "worker/pool.h"
 
 namespace swarmgrid::worker {

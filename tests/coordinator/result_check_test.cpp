@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "coordinator/result_check.h"
-#include "spec/scenario_json.h"
-#include "spec/spec.h"
+#include "search/scenario_json.h"
+#include "search/spec.h"
 #include "worker/worker.h"
 
 namespace swarmgrid::coordinator {

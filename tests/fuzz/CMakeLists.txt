@@ -30,15 +30,15 @@ add_library(fuzz_under_test STATIC
   ${SWARMGRID_ROOT}/proto/wire.cpp
   ${SWARMGRID_ROOT}/common/decimal.cpp
   ${SWARMGRID_ROOT}/common/text.cpp
-  ${SWARMGRID_ROOT}/spec/jobs.cpp
-  ${SWARMGRID_ROOT}/spec/json_input.cpp
-  ${SWARMGRID_ROOT}/spec/method_spec.cpp
-  ${SWARMGRID_ROOT}/spec/presets.cpp
-  ${SWARMGRID_ROOT}/spec/scenario_json.cpp
-  ${SWARMGRID_ROOT}/spec/spec.cpp
-  ${SWARMGRID_ROOT}/spec/spec_parse.cpp
-  ${SWARMGRID_ROOT}/spec/spec_reader.cpp
-  ${SWARMGRID_ROOT}/spec/spec_writer.cpp
+  ${SWARMGRID_ROOT}/search/jobs.cpp
+  ${SWARMGRID_ROOT}/search/json_input.cpp
+  ${SWARMGRID_ROOT}/search/method_spec.cpp
+  ${SWARMGRID_ROOT}/search/presets.cpp
+  ${SWARMGRID_ROOT}/search/scenario_json.cpp
+  ${SWARMGRID_ROOT}/search/spec.cpp
+  ${SWARMGRID_ROOT}/search/spec_parse.cpp
+  ${SWARMGRID_ROOT}/search/spec_reader.cpp
+  ${SWARMGRID_ROOT}/search/spec_writer.cpp
   ${SWARMGRID_ROOT}/sim/scenario.cpp
   # method_spec.cpp checks a method search's method by building its strategy.
   ${SWARMGRID_ROOT}/strategy/cmaes.cpp

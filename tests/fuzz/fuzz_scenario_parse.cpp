@@ -1,4 +1,4 @@
-// libFuzzer target: the production scenario parser (spec/scenario_json.cpp), as a worker
+// libFuzzer target: the production scenario parser (search/scenario_json.cpp), as a worker
 // applies a JOB's scenario and `swarmgrid simulate --scenario` reads a file. Only
 // std::invalid_argument may escape; an accepted scenario must round-trip through JSON.
 
@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "spec/scenario_json.h"
+#include "search/scenario_json.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const nlohmann::json json = nlohmann::json::parse(data, data + size, nullptr, false);

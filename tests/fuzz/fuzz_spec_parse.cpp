@@ -1,4 +1,4 @@
-// libFuzzer target: the production spec parser (spec/spec_reader.cpp) on arbitrary JSON text. The
+// libFuzzer target: the production spec parser (search/spec_reader.cpp) on arbitrary JSON text. The
 // parser may only throw std::invalid_argument; an accepted spec must round-trip through
 // spec_to_json, and its first and last jobs must be computable.
 
@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "spec/spec.h"
+#include "search/spec.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const nlohmann::json json = nlohmann::json::parse(data, data + size, nullptr, false);

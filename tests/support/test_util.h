@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "process.h"  // TempDir, from tests/support
+#include "search/spec.h"
 #include "sim/run.h"
-#include "spec/spec.h"
 #include "store/store.h"
 
 namespace swarmgrid::test {

@@ -1,7 +1,7 @@
 # The `swarmgrid` executable run as a real process: every command, its output and its errors.
 # The binary's path comes in as a compile definition (tests/support).
 add_executable(cli_test cli_test.cpp)
-target_link_libraries(cli_test PRIVATE swarmgrid_spec swarmgrid_proto swarmgrid_test_support
+target_link_libraries(cli_test PRIVATE swarmgrid_search swarmgrid_proto swarmgrid_test_support
                                        GTest::gtest_main)
 gtest_discover_tests(cli_test PROPERTIES LABELS cli)
 

@@ -13,8 +13,8 @@
 
 #include "process.h"
 #include "proto/messages.h"
+#include "search/scenario_json.h"
 #include "sim/version.h"
-#include "spec/scenario_json.h"
 
 namespace swarmgrid {
 namespace {

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "process.h"
-#include "spec/spec.h"
+#include "search/spec.h"
 #include "sql.h"
 #include "store/store.h"
 

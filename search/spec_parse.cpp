@@ -1,7 +1,7 @@
 // The parts of the spec reader its files share: the sentence a mistake becomes, the keys a JSON
 // object may have, and the column names of swept fields.
 
-#include "spec/spec_parse.h"
+#include "search/spec_parse.h"
 
 #include <algorithm>
 #include <cctype>

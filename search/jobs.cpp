@@ -5,8 +5,8 @@
 #include <set>
 #include <stdexcept>
 
-#include "spec/scenario_json.h"
-#include "spec/spec.h"
+#include "search/scenario_json.h"
+#include "search/spec.h"
 #include "strategy/strategy.h"
 
 namespace swarmgrid {

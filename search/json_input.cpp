@@ -1,4 +1,4 @@
-#include "spec/json_input.h"
+#include "search/json_input.h"
 
 #include <cstdlib>
 #include <set>

@@ -1,5 +1,5 @@
 // Reading a spec: a grid search's scenario, axes and seeds here, a method search's space, seeds
-// and method in spec/method_spec.cpp.
+// and method in search/method_spec.cpp.
 
 #include <algorithm>
 #include <cctype>
@@ -11,9 +11,9 @@
 #include <stdexcept>
 
 #include "common/text.h"
-#include "spec/scenario_json.h"
-#include "spec/spec.h"
-#include "spec/spec_parse.h"
+#include "search/scenario_json.h"
+#include "search/spec.h"
+#include "search/spec_parse.h"
 #include "strategy/strategy.h"
 
 namespace swarmgrid {

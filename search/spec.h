@@ -114,7 +114,7 @@ nlohmann::json spec_to_json(const Spec& spec);
 // accepts these keys and checks that they match.
 nlohmann::json spec_show_json(const Spec& spec);
 
-// Built-in presets (spec/presets.cpp).
+// Built-in presets (search/presets.cpp).
 struct PresetInfo {
   std::string name;
   std::string description;

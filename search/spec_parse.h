@@ -1,8 +1,8 @@
 #pragma once
 
-// What the files of the spec reader and writer share (defined in spec/spec_parse.cpp):
-// spec/spec_reader.cpp reads grid searches, spec/spec_writer.cpp writes any spec back, and
-// spec/method_spec.cpp reads and writes the space, seed range and method of a method search,
+// What the files of the spec reader and writer share (defined in search/spec_parse.cpp):
+// search/spec_reader.cpp reads grid searches, search/spec_writer.cpp writes any spec back, and
+// search/method_spec.cpp reads and writes the space, seed range and method of a method search,
 // with the same sentences for the same mistakes.
 
 #include <initializer_list>
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "spec/spec.h"
+#include "search/spec.h"
 
 namespace swarmgrid::spec_detail {
 

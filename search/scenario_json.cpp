@@ -1,4 +1,4 @@
-#include "spec/scenario_json.h"
+#include "search/scenario_json.h"
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "spec/scenario_json.h"
+#include "search/scenario_json.h"
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "spec/spec.h"
+#include "search/spec.h"
 
 namespace swarmgrid {
 namespace {

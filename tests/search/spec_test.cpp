@@ -1,4 +1,4 @@
-#include "spec/spec.h"
+#include "search/spec.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "spec/scenario_json.h"
+#include "search/scenario_json.h"
 
 namespace swarmgrid {
 namespace {

@@ -1,4 +1,4 @@
-#include "spec/spec.h"
+#include "search/spec.h"
 
 namespace swarmgrid {
 

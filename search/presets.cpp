@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "spec/json_input.h"
-#include "spec/spec.h"
+#include "search/json_input.h"
+#include "search/spec.h"
 
 namespace swarmgrid {
 namespace {

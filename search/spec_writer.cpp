@@ -4,9 +4,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "spec/scenario_json.h"
-#include "spec/spec.h"
-#include "spec/spec_parse.h"
+#include "search/scenario_json.h"
+#include "search/spec.h"
+#include "search/spec_parse.h"
 
 namespace swarmgrid {
 namespace {

@@ -6,8 +6,8 @@
 #include <set>
 #include <stdexcept>
 
-#include "spec/scenario_json.h"
-#include "spec/spec_parse.h"
+#include "search/scenario_json.h"
+#include "search/spec_parse.h"
 #include "strategy/strategy.h"
 
 namespace swarmgrid::spec_detail {

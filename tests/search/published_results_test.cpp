@@ -20,9 +20,9 @@
 #include <thread>
 #include <vector>
 
+#include "search/spec.h"
 #include "sim/run.h"
 #include "sim/version.h"
-#include "spec/spec.h"
 #include "sql.h"
 
 namespace swarmgrid {
