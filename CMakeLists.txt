@@ -38,6 +38,7 @@ find_package(Threads REQUIRED)
 
 # Bottom layer first; each module only links modules added before it (docs/design.md).
 add_subdirectory(common)
+add_subdirectory(numeric)
 add_subdirectory(strategy)
 add_subdirectory(sim)
 add_subdirectory(search)

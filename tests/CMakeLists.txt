@@ -5,12 +5,13 @@ include(GoogleTest)
 #
 # Every test carries the label of its suite, so that one suite runs alone (layout_labels fails
 # when a label named here or in the docs selects no test):
-#   ctest -L common     ctest -L sim        ctest -L search     ctest -L store
-#   ctest -L analysis   ctest -L proto      ctest -L report     ctest -L cli
+#   ctest -L common     ctest -L numeric    ctest -L sim        ctest -L search
+#   ctest -L store      ctest -L analysis   ctest -L proto      ctest -L report     ctest -L cli
 #   ctest -L service    ctest -L faults     ctest -L security   ctest -L fuzz
 #   ctest -L deploy     ctest -L layout
 add_subdirectory(support)
 add_subdirectory(common)
+add_subdirectory(numeric)
 add_subdirectory(sim)
 add_subdirectory(search)
 add_subdirectory(store)
