@@ -121,8 +121,8 @@ PairedComparison compare_costs(const ControllerRuns& x, const ControllerRuns& re
   c.x_cost = mean_sem(xs);
   c.ref_cost = mean_sem(refs);
   if (xs.empty()) return c;
-  c.ratio = strategy::bootstrap_ratio_of_means(xs, refs, kBootstrapResamples, kBootstrapSeed);
-  c.wilcoxon = strategy::wilcoxon_signed_rank(xs, refs);
+  c.ratio = numeric::bootstrap_ratio_of_means(xs, refs, kBootstrapResamples, kBootstrapSeed);
+  c.wilcoxon = numeric::wilcoxon_signed_rank(xs, refs);
   return c;
 }
 

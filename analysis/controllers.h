@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "numeric/stats.h"
 #include "search/spec.h"
 #include "sim/scenario.h"
 #include "store/store.h"
-#include "strategy/stats.h"
 
 namespace swarmgrid {
 
@@ -68,8 +68,8 @@ MeanSem mean_sem(const std::vector<double>& values);
 struct PairedComparison {
   int64_t n = 0;  // common seeds
   MeanSem x_cost, ref_cost;
-  strategy::RatioInterval ratio;      // mean(x cost) / mean(ref cost), bootstrap interval
-  strategy::WilcoxonResult wilcoxon;  // x's costs against ref's
+  numeric::RatioInterval ratio;      // mean(x cost) / mean(ref cost), bootstrap interval
+  numeric::WilcoxonResult wilcoxon;  // x's costs against ref's
 };
 PairedComparison compare_costs(const ControllerRuns& x, const ControllerRuns& ref);
 

@@ -15,7 +15,7 @@
 
 #include "common/decimal.h"
 #include "sim/scenario.h"
-#include "strategy/strategy.h"
+#include "strategy/space.h"
 
 namespace swarmgrid {
 

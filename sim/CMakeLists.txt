@@ -1,4 +1,4 @@
-# The simulator: the standard library only; no I/O, no JSON, no threads.
+# The simulator: the standard library and numeric/ only; no I/O, no JSON, no threads.
 add_library(swarmgrid_sim
   contacts.cpp
   metrics.cpp
@@ -8,3 +8,4 @@ add_library(swarmgrid_sim
   trig.cpp
   world.cpp)
 target_include_directories(swarmgrid_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(swarmgrid_sim PUBLIC swarmgrid_numeric)

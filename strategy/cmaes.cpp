@@ -3,11 +3,16 @@
 // Hansen, Niederberger, Guzzella & Koumoutsakos 2009 (IEEE TEC 13(1), 180-197) and a final race;
 // see strategy.h for the parameters. The search runs in the box scaled to [0, 1]^n.
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
-#include "strategy/internal.h"
+#include "numeric/portable_math.h"
+#include "strategy/method_params.h"
+#include "strategy/methods.h"
+#include "strategy/race_engine.h"
+#include "strategy/state_json.h"
 
 namespace swarmgrid::strategy::detail {
 
@@ -16,6 +21,35 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using nlohmann::json;
+
+json vector_to_json(const VectorXd& v) {
+  return doubles_to_json(std::vector<double>(v.data(), v.data() + v.size()));
+}
+
+VectorXd vector_from_json(const json& j) {
+  const std::vector<double> v = doubles_from_json(j);
+  return Eigen::Map<const VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+json matrix_to_json(const MatrixXd& m) {
+  json rows = json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    std::vector<double> row(m.cols());
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row[j] = m(i, j);
+    rows.push_back(doubles_to_json(row));
+  }
+  return rows;
+}
+
+MatrixXd matrix_from_json(const json& j) {
+  const auto rows = static_cast<Eigen::Index>(j.size());
+  const auto cols = rows == 0 ? Eigen::Index{0} : static_cast<Eigen::Index>(j[0].size());
+  MatrixXd m(rows, cols);
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    for (Eigen::Index k = 0; k < cols; ++k) m(i, k) = j[i][k].get<double>();
+  }
+  return m;
+}
 
 // Table 1 of the tutorial for dimension n and population size lambda.
 struct Constants {
@@ -35,7 +69,8 @@ Constants derive(int n, int lambda) {
   k.mu = lambda / 2;
   const double nd = n;
   std::vector<double> raw(lambda);
-  for (int i = 0; i < lambda; ++i) raw[i] = std::log((lambda + 1) / 2.0) - std::log(i + 1.0);
+  for (int i = 0; i < lambda; ++i)
+    raw[i] = numeric::log((lambda + 1) / 2.0) - numeric::log(i + 1.0);
   double pos = 0, pos2 = 0, neg = 0, neg2 = 0;
   for (int i = 0; i < lambda; ++i) {
     if (i < k.mu)
@@ -80,7 +115,7 @@ struct Top {
 
 class Cmaes final : public Strategy {
  public:
-  explicit Cmaes(Common common) : c_(std::move(common)) {
+  explicit Cmaes(SharedState common) : c_(std::move(common)) {
     const json& p = c_.params;
     k_ = derive(c_.box.dim(), static_cast<int>(p["lambda"].get<int64_t>()));
     sigma0_ = p["sigma0"].get<double>();
@@ -107,7 +142,7 @@ class Cmaes final : public Strategy {
 
   const Batch* pending() const override { return c_.finished ? nullptr : &c_.pending; }
 
-  void tell(const Eigen::MatrixXd& costs) override {
+  void tell(const CostMatrix& costs) override {
     accept_costs(c_, costs);
     if (phase_ == "final race") {
       tell_block(race_, costs, 1, confidence_);
@@ -122,7 +157,7 @@ class Cmaes final : public Strategy {
   }
 
   json state() const override {
-    json j = common_to_json(c_);
+    json j = shared_state_to_json(c_);
     json tops = json::array();
     for (const Top& t : tops_)
       tops.push_back({{"id", t.id}, {"x", doubles_to_json(t.x)}, {"f", t.f}});
@@ -148,7 +183,7 @@ class Cmaes final : public Strategy {
   // deviation σ·√C_ii·(hi − lo); σ, C's diagonal and its eigenvalues as the strategy holds them,
   // in the unit cube.
   json summary() const override {
-    json j = common_summary(c_);
+    json j = shared_summary(c_);
     const int n = static_cast<int>(m_.size());
     std::vector<double> mean(n), sd(n), diagonal(n);
     for (int d = 0; d < n; ++d) {
@@ -174,7 +209,7 @@ class Cmaes final : public Strategy {
   }
 
   static std::unique_ptr<Strategy> restore(const json& j) {
-    auto s = std::make_unique<Cmaes>(common_from_json(j));
+    auto s = std::make_unique<Cmaes>(shared_state_from_json(j));
     const json& q = j.at("cmaes");
     s->phase_ = q.at("phase").get<std::string>();
     s->generation_ = q.at("generation").get<int64_t>();
@@ -238,7 +273,7 @@ class Cmaes final : public Strategy {
     std::vector<std::vector<double>> xs;
     for (int i = 0; i < k_.lambda; ++i) {
       VectorXd z(k_.n);
-      for (int d = 0; d < k_.n; ++d) z[d] = normal01(c_.rng);
+      for (int d = 0; d < k_.n; ++d) z[d] = c_.rng.normal();
       const VectorXd u = m_ + sigma_ * (B * D.cwiseProduct(z));
       samples_.row(i) = u.transpose();
       ids.push_back(c_.next_id++);
@@ -268,11 +303,11 @@ class Cmaes final : public Strategy {
   }
 
   // One generation of the tutorial's update, ranking by the penalised objective.
-  void update(const MatrixXd& costs) {
+  void update(const CostMatrix& costs) {
     const int n = k_.n;
     const int lambda = k_.lambda;
     std::vector<double> f(lambda);
-    for (int i = 0; i < lambda; ++i) f[i] = std::log(mean_of_row(costs, i));
+    for (int i = 0; i < lambda; ++i) f[i] = numeric::log(costs.mean(i));
 
     // The generation's best as a final-race entrant and as the incumbent meanwhile.
     const auto best_i = static_cast<size_t>(std::min_element(f.begin(), f.end()) - f.begin());
@@ -280,9 +315,9 @@ class Cmaes final : public Strategy {
     while (static_cast<int64_t>(tops_.size()) > std::max<int64_t>(0, race_candidates_ - 1)) {
       tops_.erase(tops_.begin());
     }
-    const double best_mean = mean_of_row(costs, static_cast<Eigen::Index>(best_i));
+    const double best_mean = costs.mean(static_cast<int64_t>(best_i));
     if (c_.best.id < 0 || best_mean < c_.best.mean_cost) {
-      c_.best = {c_.pending.candidate_ids[best_i], c_.pending.candidates[best_i], costs.cols(),
+      c_.best = {c_.pending.candidate_ids[best_i], c_.pending.candidates[best_i], costs.seeds,
                  best_mean};
     }
 
@@ -306,7 +341,8 @@ class Cmaes final : public Strategy {
     ps_ = (1 - k_.c_sigma) * ps_ +
           std::sqrt(k_.c_sigma * (2 - k_.c_sigma) * k_.mu_eff) * (c_inv_sqrt * y_w);
     const double ps_norm = ps_.norm();
-    const double decay = 1 - std::pow(1 - k_.c_sigma, 2.0 * static_cast<double>(generation_ + 1));
+    const double decay =
+        1 - numeric::pow(1 - k_.c_sigma, 2.0 * static_cast<double>(generation_ + 1));
     const bool h_sigma = ps_norm / std::sqrt(decay) < (1.4 + 2.0 / (n + 1)) * k_.chi_n;
     pc_ = (1 - k_.c_c) * pc_ + (h_sigma ? std::sqrt(k_.c_c * (2 - k_.c_c) * k_.mu_eff) : 0.0) * y_w;
     double w_sum = 0;
@@ -321,7 +357,7 @@ class Cmaes final : public Strategy {
     C_ = (1 + k_.c_1 * delta_h - k_.c_1 - k_.c_mu * w_sum) * C_ + k_.c_1 * pc_ * pc_.transpose() +
          k_.c_mu * rank_mu;
     C_ = (0.5 * (C_ + C_.transpose())).eval();
-    sigma_ *= std::exp((k_.c_sigma / k_.d_sigma) * (ps_norm / k_.chi_n - 1));
+    sigma_ *= numeric::exp((k_.c_sigma / k_.d_sigma) * (ps_norm / k_.chi_n - 1));
     ++generation_;
   }
 
@@ -352,7 +388,7 @@ class Cmaes final : public Strategy {
       gamma_set_ = true;
     }
     if (outside) {
-      const double factor = std::pow(1.2, std::min(1.0, k_.mu_eff / (10.0 * n)));
+      const double factor = numeric::pow(1.2, std::min(1.0, k_.mu_eff / (10.0 * n)));
       const double reach = 3 * std::max(1.0, std::sqrt(static_cast<double>(n)) / k_.mu_eff);
       for (int d = 0; d < n; ++d) {
         const double off = m_[d] - std::clamp(m_[d], 0.0, 1.0);
@@ -364,14 +400,14 @@ class Cmaes final : public Strategy {
       }
     }
     double log_mean = 0;
-    for (int d = 0; d < n; ++d) log_mean += std::log(diag[d]) / n;
+    for (int d = 0; d < n; ++d) log_mean += numeric::log(diag[d]) / n;
     std::vector<double> out(lambda);
     for (int i = 0; i < lambda; ++i) {
       double penalty = 0;
       for (int d = 0; d < n; ++d) {
         const double u = samples_(i, d);
         const double gap = std::clamp(u, 0.0, 1.0) - u;
-        const double xi = std::exp(0.9 * (std::log(diag[d]) - log_mean));
+        const double xi = numeric::exp(0.9 * (numeric::log(diag[d]) - log_mean));
         penalty += gamma_[d] / xi * gap * gap;
       }
       out[i] = f[i] + penalty;
@@ -379,7 +415,7 @@ class Cmaes final : public Strategy {
     return out;
   }
 
-  Common c_;
+  SharedState c_;
   Constants k_;
   double sigma0_ = 0;
   int64_t seeds_min_ = 0, seeds_max_ = 0, race_candidates_ = 0, race_block_ = 0, reserve_ = 0;
@@ -399,19 +435,19 @@ class Cmaes final : public Strategy {
 
 }  // namespace
 
-std::unique_ptr<Strategy> make_cmaes(Common common, const nlohmann::json& method) {
+std::unique_ptr<Strategy> make_cmaes(SharedState common, const nlohmann::json& method) {
   check_keys(method, {"x0", "sigma0", "lambda", "seeds_min", "seeds_max", "final_race_fraction",
                       "final_race_candidates", "final_race_block", "confidence"});
   const int n = common.box.dim();
-  const auto lambda_default = static_cast<int64_t>(4 + std::floor(3 * std::log(n)));
-  const int64_t lambda = int_param(common, "lambda", lambda_default, 2, 10000);
-  real_param(common, "sigma0", 0.25, 1e-6, 10);
-  const int64_t seeds_min = int_param(common, "seeds_min", 5, 1, 1000000);
-  int_param(common, "seeds_max", std::max<int64_t>(30, seeds_min), seeds_min, 1000000);
-  real_param(common, "final_race_fraction", 0.15, 0, 0.9);
-  int_param(common, "final_race_candidates", 10, 1, 1000);
-  int_param(common, "final_race_block", 5, 1, 1000000);
-  real_param(common, "confidence", 0.95, 0.5, 0.999999);
+  const auto lambda_default = static_cast<int64_t>(4 + std::floor(3 * numeric::log(n)));
+  const int64_t lambda = int_param(common.params, "lambda", lambda_default, 2, 10000);
+  real_param(common.params, "sigma0", 0.25, 1e-6, 10);
+  const int64_t seeds_min = int_param(common.params, "seeds_min", 5, 1, 1000000);
+  int_param(common.params, "seeds_max", std::max<int64_t>(30, seeds_min), seeds_min, 1000000);
+  real_param(common.params, "final_race_fraction", 0.15, 0, 0.9);
+  int_param(common.params, "final_race_candidates", 10, 1, 1000);
+  int_param(common.params, "final_race_block", 5, 1, 1000000);
+  real_param(common.params, "confidence", 0.95, 0.5, 0.999999);
   VectorXd x0(n);
   if (common.params.contains("x0")) {
     const json& j = common.params["x0"];

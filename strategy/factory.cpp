@@ -1,8 +1,9 @@
-// make_strategy and restore_strategy: the method name picks the strategy.
+// make_strategy, restore_strategy and state_summary: the method name picks the strategy.
 
 #include <stdexcept>
 
-#include "strategy/internal.h"
+#include "strategy/methods.h"
+#include "strategy/shared_state.h"
 #include "strategy/strategy.h"
 
 namespace swarmgrid::strategy {
@@ -11,7 +12,7 @@ using nlohmann::json;
 
 std::unique_ptr<Strategy> make_strategy(const json& method, const Box& box,
                                         const SeedRange& seeds) {
-  detail::Common common = detail::make_common(method, box, seeds);
+  detail::SharedState common = detail::make_shared_state(method, box, seeds);
   if (common.method == "random") return detail::make_random(std::move(common), method);
   if (common.method == "cmaes") return detail::make_cmaes(std::move(common), method);
   if (common.method == "race") return detail::make_race(std::move(common), method);
@@ -32,6 +33,10 @@ std::unique_ptr<Strategy> restore_strategy(const json& state) {
     throw std::invalid_argument("the stored " + method + " state is damaged (" + e.what() + ").");
   }
   throw std::invalid_argument("strategy state has unknown method \"" + method + "\".");
+}
+
+json state_summary(const json& state) {
+  return restore_strategy(state)->summary();
 }
 
 }  // namespace swarmgrid::strategy

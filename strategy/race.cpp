@@ -1,9 +1,14 @@
 // `race`: iterated racing in the manner of irace (López-Ibáñez et al. 2016); see strategy.h.
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
-#include "strategy/internal.h"
+#include "numeric/portable_math.h"
+#include "strategy/method_params.h"
+#include "strategy/methods.h"
+#include "strategy/race_engine.h"
+#include "strategy/state_json.h"
 
 namespace swarmgrid::strategy::detail {
 
@@ -22,7 +27,7 @@ constexpr int64_t kMaxRaceCandidates = 100'000;
 
 class IteratedRace final : public Strategy {
  public:
-  explicit IteratedRace(Common common) : c_(std::move(common)) {
+  explicit IteratedRace(SharedState common) : c_(std::move(common)) {
     block_ = c_.params["block"].get<int64_t>();
     first_test_blocks_ = c_.params["first_test_blocks"].get<int64_t>();
     confidence_ = c_.params["confidence"].get<double>();
@@ -32,7 +37,7 @@ class IteratedRace final : public Strategy {
 
   const Batch* pending() const override { return c_.finished ? nullptr : &c_.pending; }
 
-  void tell(const Eigen::MatrixXd& costs) override {
+  void tell(const CostMatrix& costs) override {
     accept_costs(c_, costs);
     tell_block(race_, costs, first_test_blocks_, confidence_);
     c_.best = race_leader(race_);
@@ -50,7 +55,7 @@ class IteratedRace final : public Strategy {
   }
 
   json state() const override {
-    json j = common_to_json(c_);
+    json j = shared_state_to_json(c_);
     json elites = json::array();
     for (const Elite& e : elites_) {
       elites.push_back({{"id", e.id}, {"x", doubles_to_json(e.x)}, {"sd", doubles_to_json(e.sd)}});
@@ -60,7 +65,7 @@ class IteratedRace final : public Strategy {
   }
 
   json summary() const override {
-    json j = common_summary(c_);
+    json j = shared_summary(c_);
     json elites = json::array();
     for (const Elite& e : elites_) elites.push_back(e.id);
     j["phase"] = "race";
@@ -71,7 +76,7 @@ class IteratedRace final : public Strategy {
   }
 
   static std::unique_ptr<Strategy> restore(const json& j) {
-    auto s = std::make_unique<IteratedRace>(common_from_json(j));
+    auto s = std::make_unique<IteratedRace>(shared_state_from_json(j));
     const json& r = j.at("race");
     s->iteration_ = r.at("iteration").get<int64_t>();
     s->race_ = race_from_json(r.at("race"));
@@ -109,7 +114,7 @@ class IteratedRace final : public Strategy {
       if (elites_.empty()) {
         std::vector<double> x(n), sd(n);
         for (int d = 0; d < n; ++d) {
-          x[d] = uniform(c_.rng, c_.box.lo[d], c_.box.hi[d]);
+          x[d] = c_.rng.uniform(c_.box.lo[d], c_.box.hi[d]);
           sd[d] = (c_.box.hi[d] - c_.box.lo[d]) / 2;
         }
         add(c_.next_id++, snap(c_.box, x), sd);
@@ -117,14 +122,14 @@ class IteratedRace final : public Strategy {
       }
       // Parent by rank: weight E - r + 1 for rank r = 1..E (irace §3.2).
       const double total = static_cast<double>(n_elites * (n_elites + 1) / 2);
-      double pick = uniform01(c_.rng) * total;
+      double pick = c_.rng.uniform() * total;
       size_t parent = 0;
       for (; parent + 1 < elites_.size(); ++parent) {
         pick -= static_cast<double>(n_elites - static_cast<int64_t>(parent));
         if (pick < 0) break;
       }
       const Elite& p = elites_[parent];
-      const double shrink = std::pow(1.0 / static_cast<double>(n_new), 1.0 / n);
+      const double shrink = numeric::pow(1.0 / static_cast<double>(n_new), 1.0 / n);
       std::vector<double> x(n), sd(n);
       for (int d = 0; d < n; ++d) {
         sd[d] = p.sd[d] * shrink;
@@ -151,13 +156,13 @@ class IteratedRace final : public Strategy {
   // acceptance rate makes practically impossible.
   double truncated_normal(double mean, double sd, double lo, double hi) {
     for (int tries = 0; tries < 1000; ++tries) {
-      const double v = mean + sd * normal01(c_.rng);
+      const double v = mean + sd * c_.rng.normal();
       if (v >= lo && v <= hi) return v;
     }
     return std::clamp(mean, lo, hi);
   }
 
-  Common c_;
+  SharedState c_;
   int64_t block_ = 0;
   int64_t first_test_blocks_ = 0;
   double confidence_ = 0;
@@ -170,15 +175,16 @@ class IteratedRace final : public Strategy {
 
 }  // namespace
 
-std::unique_ptr<Strategy> make_race(Common common, const nlohmann::json& method) {
+std::unique_ptr<Strategy> make_race(SharedState common, const nlohmann::json& method) {
   check_keys(method, {"block", "first_test_blocks", "confidence", "iterations", "min_survivors"});
   const int n = common.box.dim();
-  const auto log_default = static_cast<int64_t>(std::floor(2 + std::log2(static_cast<double>(n))));
-  const int64_t block = int_param(common, "block", 5, 1, 1000000);
-  const int64_t first = int_param(common, "first_test_blocks", 1, 1, 1000000);
-  real_param(common, "confidence", 0.95, 0.5, 0.999999);
-  const int64_t iterations = int_param(common, "iterations", log_default, 1, 1000000);
-  int_param(common, "min_survivors", log_default, 1, 1000000);
+  // floor(2 + log2 n), in integers.
+  const auto log_default = static_cast<int64_t>(1 + std::bit_width(static_cast<unsigned>(n)));
+  const int64_t block = int_param(common.params, "block", 5, 1, 1000000);
+  const int64_t first = int_param(common.params, "first_test_blocks", 1, 1, 1000000);
+  real_param(common.params, "confidence", 0.95, 0.5, 0.999999);
+  const int64_t iterations = int_param(common.params, "iterations", log_default, 1, 1000000);
+  int_param(common.params, "min_survivors", log_default, 1, 1000000);
   const int64_t needed = iterations * 2 * block * (first + 1);
   if (common.budget < needed) {
     throw std::invalid_argument("method key budget must allow a first race of two candidates (" +

@@ -1,8 +1,8 @@
 // `random`: uniform random candidates in the box, every one on the same seeds.
 
-#include <cmath>
-
-#include "strategy/internal.h"
+#include "strategy/method_params.h"
+#include "strategy/methods.h"
+#include "strategy/shared_state.h"
 
 namespace swarmgrid::strategy::detail {
 
@@ -12,7 +12,7 @@ using nlohmann::json;
 
 class RandomSearch final : public Strategy {
  public:
-  RandomSearch(Common common, std::vector<uint64_t> seeds)
+  RandomSearch(SharedState common, std::vector<uint64_t> seeds)
       : c_(std::move(common)), seeds_(std::move(seeds)) {
     per_candidate_ = c_.params["seeds_per_candidate"].get<int64_t>();
     batch_ = c_.params["batch"].get<int64_t>();
@@ -25,19 +25,19 @@ class RandomSearch final : public Strategy {
 
   const Batch* pending() const override { return c_.finished ? nullptr : &c_.pending; }
 
-  void tell(const Eigen::MatrixXd& costs) override {
+  void tell(const CostMatrix& costs) override {
     accept_costs(c_, costs);
-    for (Eigen::Index i = 0; i < costs.rows(); ++i) {
-      const double mean = mean_of_row(costs, i);
+    for (int64_t i = 0; i < costs.candidates; ++i) {
+      const double mean = costs.mean(i);
       if (c_.best.id < 0 || mean < c_.best.mean_cost) {
-        c_.best = {c_.pending.candidate_ids[i], c_.pending.candidates[i], costs.cols(), mean};
+        c_.best = {c_.pending.candidate_ids[i], c_.pending.candidates[i], costs.seeds, mean};
       }
     }
     next();
   }
 
   json state() const override {
-    json j = common_to_json(c_);
+    json j = shared_state_to_json(c_);
     std::vector<std::string> seeds;
     for (uint64_t s : seeds_) seeds.push_back(std::to_string(s));
     j["random"] = {{"seeds", seeds}};
@@ -45,7 +45,7 @@ class RandomSearch final : public Strategy {
   }
 
   json summary() const override {
-    json j = common_summary(c_);
+    json j = shared_summary(c_);
     j["phase"] = "random";
     j["generation"] = c_.batch_index;
     return j;
@@ -55,7 +55,7 @@ class RandomSearch final : public Strategy {
     std::vector<uint64_t> seeds;
     for (const auto& s : j.at("random").at("seeds"))
       seeds.push_back(std::stoull(s.get<std::string>()));
-    return std::make_unique<RandomSearch>(common_from_json(j), std::move(seeds));
+    return std::make_unique<RandomSearch>(shared_state_from_json(j), std::move(seeds));
   }
 
   Incumbent best() const override { return c_.best; }
@@ -74,14 +74,14 @@ class RandomSearch final : public Strategy {
     std::vector<std::vector<double>> xs;
     for (int64_t k = 0; k < count; ++k) {
       std::vector<double> x(c_.box.dim());
-      for (int d = 0; d < c_.box.dim(); ++d) x[d] = uniform(c_.rng, c_.box.lo[d], c_.box.hi[d]);
+      for (int d = 0; d < c_.box.dim(); ++d) x[d] = c_.rng.uniform(c_.box.lo[d], c_.box.hi[d]);
       ids.push_back(c_.next_id++);
       xs.push_back(snap(c_.box, std::move(x)));
     }
     propose(c_, c_.batch_index, "random", std::move(ids), std::move(xs), seeds_);
   }
 
-  Common c_;
+  SharedState c_;
   std::vector<uint64_t> seeds_;
   int64_t per_candidate_ = 0;
   int64_t batch_ = 0;
@@ -89,10 +89,10 @@ class RandomSearch final : public Strategy {
 
 }  // namespace
 
-std::unique_ptr<Strategy> make_random(Common common, const nlohmann::json& method) {
+std::unique_ptr<Strategy> make_random(SharedState common, const nlohmann::json& method) {
   check_keys(method, {"seeds_per_candidate", "batch"});
-  const int64_t per = int_param(common, "seeds_per_candidate", 10, 1, 1000000);
-  int_param(common, "batch", 20, 1, 100000);
+  const int64_t per = int_param(common.params, "seeds_per_candidate", 10, 1, 1000000);
+  int_param(common.params, "batch", 20, 1, 100000);
   if (common.budget < per) {
     throw std::invalid_argument("method key budget must be at least seeds_per_candidate.");
   }

@@ -1,6 +1,3 @@
-#include <algorithm>
-#include <cmath>
-#include <numeric>
 #include <stdexcept>
 
 #include "strategy/strategy.h"
@@ -38,24 +35,15 @@ bool complete(const BatchResults& results) {
   return results.count == static_cast<int64_t>(results.costs.size());
 }
 
-Eigen::MatrixXd cost_matrix(const BatchResults& results) {
-  if (!complete(results)) throw std::logic_error("cost_matrix of an incomplete batch.");
-  Eigen::MatrixXd m(results.candidates, results.seeds);
-  for (int64_t c = 0; c < results.candidates; ++c) {
-    for (int64_t s = 0; s < results.seeds; ++s) m(c, s) = results.costs[c * results.seeds + s];
-  }
-  return m;
+double CostMatrix::mean(int64_t candidate) const {
+  double sum = 0;
+  for (int64_t s = 0; s < seeds; ++s) sum += (*this)(candidate, s);
+  return sum / static_cast<double>(seeds);
 }
 
-std::vector<double> snap(const Box& box, std::vector<double> x) {
-  for (int d = 0; d < box.dim(); ++d) {
-    if (box.decimals >= 0) {
-      const double scale = std::pow(10.0, box.decimals);  // exact for decimals <= 22
-      x[d] = std::round(x[d] * scale) / scale;
-    }
-    x[d] = std::clamp(x[d], box.lo[d], box.hi[d]);
-  }
-  return x;
+CostMatrix cost_matrix(const BatchResults& results) {
+  if (!complete(results)) throw std::logic_error("cost_matrix of an incomplete batch.");
+  return {results.candidates, results.seeds, results.costs};
 }
 
 }  // namespace swarmgrid::strategy

@@ -16,8 +16,9 @@
 // The objective of a candidate is ln(mean cost over its seeds); costs must be finite and > 0.
 // Seeds are taken in order from the spec's seed range (first, first + 1, ...): the range must
 // hold at least `budget` seeds, which is enough since every seed of a batch costs at least one
-// simulation. The strategy's own random numbers come from strategy/rng.h seeded by the method's
-// "seed".
+// simulation. The strategy's own random numbers come from numeric/rng.h seeded by the method's
+// "seed", and its arithmetic uses numeric/portable_math.h, never libm: the same proposals on
+// every machine (docs/design.md, "Determinism").
 //
 // Methods (JSON "method" objects; every key but "name" and "budget" is optional; budget from 1
 // to 10,000,000 simulations):
@@ -69,34 +70,15 @@
 //     every instance, so that each batch is wide enough for many workers. Best: the survivor
 //     of the last race with the lowest mean cost on that race's seeds.
 
-#include <Eigen/Dense>
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "strategy/space.h"
+
 namespace swarmgrid::strategy {
-
-// The search space: coordinate i lies in [lo[i], hi[i]], lo[i] < hi[i]. With decimals >= 0,
-// every proposed coordinate is rounded to that many decimal places (then kept in the box), so
-// that a candidate is exactly the decimal a job carries; the search's internal samples are not
-// rounded.
-struct Box {
-  std::vector<double> lo;
-  std::vector<double> hi;
-  int decimals = -1;  // -1: no rounding
-  int dim() const { return static_cast<int>(lo.size()); }
-};
-
-// x rounded as box.decimals says and clamped to the box.
-std::vector<double> snap(const Box& box, std::vector<double> x);
-
-// The spec's seed range: first, first + 1, ..., first + count - 1.
-struct SeedRange {
-  uint64_t first = 1;
-  uint64_t count = 0;
-};
 
 struct Batch {
   int64_t index = 0;                            // 0, 1, 2, ... in proposal order
@@ -129,17 +111,29 @@ BatchResults start_results(const Batch& batch);
 // deterministic simulation); a different one throws std::invalid_argument.
 void record(BatchResults& results, int64_t job, double cost);
 bool complete(const BatchResults& results);
-// The candidates x seeds matrix of a complete batch; throws std::logic_error otherwise.
-Eigen::MatrixXd cost_matrix(const BatchResults& results);
+
+// The costs of a completed batch, candidates x seeds in job order.
+struct CostMatrix {
+  int64_t candidates = 0;
+  int64_t seeds = 0;
+  std::vector<double> costs;  // costs[candidate * seeds + seed]
+  double operator()(int64_t candidate, int64_t seed) const {
+    return costs[candidate * seeds + seed];
+  }
+  // The candidate's mean cost, summed in seed order.
+  double mean(int64_t candidate) const;
+};
+// The cost matrix of a complete batch; throws std::logic_error otherwise.
+CostMatrix cost_matrix(const BatchResults& results);
 
 class Strategy {
  public:
   virtual ~Strategy() = default;
   // The batch to run now, nullptr when the search is finished.
   virtual const Batch* pending() const = 0;
-  // The costs of the pending batch, candidates x seeds in job order. Throws
-  // std::invalid_argument (nothing changed) on a wrong shape or a cost that is not finite > 0.
-  virtual void tell(const Eigen::MatrixXd& costs) = 0;
+  // The costs of the pending batch. Throws std::invalid_argument (nothing changed) on a wrong
+  // shape or a cost that is not finite > 0.
+  virtual void tell(const CostMatrix& costs) = 0;
   // Everything the strategy knows, as JSON; restore_strategy reads it back.
   virtual nlohmann::json state() const = 0;
   virtual Incumbent best() const = 0;

@@ -41,12 +41,18 @@ add_library(fuzz_under_test STATIC
   ${SWARMGRID_ROOT}/search/spec_writer.cpp
   ${SWARMGRID_ROOT}/sim/scenario.cpp
   # method_spec.cpp checks a method search's method by building its strategy.
+  ${SWARMGRID_ROOT}/numeric/elementary.cpp
+  ${SWARMGRID_ROOT}/numeric/special.cpp
+  ${SWARMGRID_ROOT}/numeric/stats.cpp
   ${SWARMGRID_ROOT}/strategy/cmaes.cpp
   ${SWARMGRID_ROOT}/strategy/factory.cpp
-  ${SWARMGRID_ROOT}/strategy/internal.cpp
+  ${SWARMGRID_ROOT}/strategy/method_params.cpp
   ${SWARMGRID_ROOT}/strategy/race.cpp
+  ${SWARMGRID_ROOT}/strategy/race_engine.cpp
   ${SWARMGRID_ROOT}/strategy/random_search.cpp
-  ${SWARMGRID_ROOT}/strategy/stats.cpp
+  ${SWARMGRID_ROOT}/strategy/shared_state.cpp
+  ${SWARMGRID_ROOT}/strategy/space.cpp
+  ${SWARMGRID_ROOT}/strategy/state_json.cpp
   ${SWARMGRID_ROOT}/strategy/strategy.cpp)
 target_include_directories(fuzz_under_test PUBLIC ${SWARMGRID_ROOT})
 target_compile_options(fuzz_under_test PUBLIC ${FUZZ_FLAGS})

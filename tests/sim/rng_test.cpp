@@ -1,5 +1,6 @@
-// sim::Rng: the documented generator (SplitMix64 seeding xoshiro256**), reproducible streams,
-// and uniforms in [0, 1) built from 53 bits.
+// sim::Rng: a job's streams of the project's generator (numeric/rng.h, tested in
+// tests/numeric/rng_test.cpp), reproducible, independent, and uniforms in [0, 1) built from 53
+// bits.
 
 #include "sim/rng.h"
 
@@ -13,16 +14,7 @@
 namespace {
 
 using swarmgrid::sim::Rng;
-using swarmgrid::sim::splitmix64;
 using swarmgrid::sim::Stream;
-
-// Published first outputs of SplitMix64 from state 0 (Vigna's reference splitmix64.c).
-TEST(Rng, SplitMix64MatchesReferenceVector) {
-  uint64_t state = 0;
-  EXPECT_EQ(splitmix64(state), 0xE220A8397B1DCDAFull);
-  EXPECT_EQ(splitmix64(state), 0x6E789E6AA1B965F4ull);
-  EXPECT_EQ(splitmix64(state), 0x06C45D188009454Full);
-}
 
 // Expected words computed by an independent Python implementation of the rng.h recipe
 // (SplitMix64 over seed ^ stream * 0xD1B54A32D192ED03, then xoshiro256**), itself checked

@@ -14,8 +14,8 @@
 #include <random>
 #include <set>
 
-#include "strategy/rng.h"
-#include "strategy/stats.h"
+#include "numeric/rng.h"
+#include "numeric/stats.h"
 
 namespace swarmgrid::strategy {
 namespace {
@@ -36,11 +36,11 @@ Objective noisy_quadratic(std::vector<double> centre) {
     for (size_t d = 0; d < x.size(); ++d) {
       q += (x[d] - centre[d]) * (x[d] - centre[d]);
       h ^= std::bit_cast<uint64_t>(x[d]) + 0x632BE59BD9B4E019ull * (d + 1);
-      splitmix64(h);
+      numeric::splitmix64(h);
     }
-    Rng common = make_rng(seed);
-    Rng own = make_rng(h);
-    return q * std::exp(0.3 * normal01(common) + 0.2 * normal01(own));
+    numeric::Rng common(seed);
+    numeric::Rng own(h);
+    return q * std::exp(0.3 * common.normal() + 0.2 * own.normal());
   };
 }
 
@@ -51,7 +51,7 @@ double true_q(const std::vector<double>& x, const std::vector<double>& centre) {
 }
 
 // The costs of the pending batch, recorded job by job in `order` (job order when empty).
-Eigen::MatrixXd evaluate(const Batch& batch, const Objective& f, std::vector<int64_t> order = {}) {
+CostMatrix evaluate(const Batch& batch, const Objective& f, std::vector<int64_t> order = {}) {
   if (order.empty()) {
     order.resize(batch.jobs());
     std::iota(order.begin(), order.end(), int64_t{0});
@@ -136,13 +136,13 @@ TEST(Cmaes, EveryCandidateOfAGenerationRunsOnTheSameFreshSeeds) {
 TEST(Race, EliminatesAClearlyWorseCandidateInItsFirstBlocks) {
   // Five candidates on five seeds; the last costs 1.5 times the first on every seed, the others
   // are within noise of the first. The first test (after one block) drops the last one.
-  Eigen::MatrixXd table(5, 5);
-  Rng rng = make_rng(5);
-  for (int s = 0; s < 5; ++s) {
-    for (int c = 0; c < 4; ++c) table(s, c) = 100 * std::exp(0.05 * normal01(rng));
-    table(s, 4) = 1.5 * table(s, 0);
+  numeric::BlockTable table{5, 5, std::vector<double>(25)};
+  numeric::Rng rng(5);
+  for (size_t s = 0; s < 5; ++s) {
+    for (size_t c = 0; c < 4; ++c) table.values[s * 5 + c] = 100 * std::exp(0.05 * rng.normal());
+    table.values[s * 5 + 4] = 1.5 * table(s, 0);
   }
-  const std::vector<bool> keep = race_survivors(table, 0.95);
+  const std::vector<bool> keep = numeric::race_survivors(table, 0.95);
   EXPECT_FALSE(keep[4]);
 
   // In the race strategy: the first race's worst candidate (by its true cost) is gone by the
@@ -204,7 +204,7 @@ TEST(Random, CandidatesAreUniformInTheBox) {
     double chi2 = 0;
     for (int k : bins[d]) chi2 += (k - 200.0) * (k - 200.0) / 200.0;
     EXPECT_LT(chi2, 27.877) << "coordinate " << d;
-    EXPECT_GT(chi_square_sf(chi2, 9), 0.001);
+    EXPECT_GT(numeric::chi_square_sf(chi2, 9), 0.001);
   }
 }
 
@@ -214,8 +214,8 @@ TEST(Random, BestIsTheLowestMeanCostAndTheBudgetIsKept) {
   const Objective f = noisy_quadratic(centre);
   double lowest = INFINITY;
   while (s->pending()) {
-    const Eigen::MatrixXd costs = evaluate(*s->pending(), f);
-    for (Eigen::Index i = 0; i < costs.rows(); ++i) lowest = std::min(lowest, costs.row(i).mean());
+    const CostMatrix costs = evaluate(*s->pending(), f);
+    for (int64_t i = 0; i < costs.candidates; ++i) lowest = std::min(lowest, costs.mean(i));
     s->tell(costs);
   }
   EXPECT_EQ(s->simulations_used(), 1000);  // 100 candidates of 10 seeds; 5 left over
@@ -278,7 +278,7 @@ TEST(State, ARestoredStrategyProposesExactlyTheSameBatches) {
       }
       saw_final_race = saw_final_race || a.phase == "final race";
       // Both told the same results: their next states (and so proposals) stay identical.
-      const Eigen::MatrixXd costs = evaluate(a, f);
+      const CostMatrix costs = evaluate(a, f);
       original->tell(costs);
       restored->tell(costs);
       ASSERT_EQ(restored->state().dump(), original->state().dump())
@@ -375,12 +375,17 @@ TEST(Errors, BadResultsAreRefusedAndChangeNothing) {
   auto s = make_strategy(kMethods[1], kBox, kSeeds);
   const std::string before = s->state().dump();
   const Batch b = *s->pending();
-  EXPECT_THROW(s->tell(Eigen::MatrixXd::Ones(b.candidates.size() + 1, b.seeds.size())),
-               std::invalid_argument);
-  Eigen::MatrixXd costs = Eigen::MatrixXd::Ones(b.candidates.size(), b.seeds.size());
-  costs(0, 0) = std::nan("");
+  const auto rows = static_cast<int64_t>(b.candidates.size());
+  const auto cols = static_cast<int64_t>(b.seeds.size());
+  const auto ones = [](int64_t r, int64_t c, size_t n) {
+    return CostMatrix{r, c, std::vector<double>(n, 1.0)};
+  };
+  EXPECT_THROW(s->tell(ones(rows + 1, cols, (rows + 1) * cols)), std::invalid_argument);
+  EXPECT_THROW(s->tell(ones(rows, cols, rows * cols - 1)), std::invalid_argument);
+  CostMatrix costs = ones(rows, cols, rows * cols);
+  costs.costs[0] = std::nan("");
   EXPECT_THROW(s->tell(costs), std::invalid_argument);
-  costs(0, 0) = 0.0;
+  costs.costs[0] = 0.0;
   EXPECT_THROW(s->tell(costs), std::invalid_argument);
   EXPECT_EQ(s->state().dump(), before);
 

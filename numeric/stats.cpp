@@ -1,4 +1,4 @@
-#include "strategy/stats.h"
+#include "numeric/stats.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,10 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "strategy/rng.h"
+#include "numeric/portable_math.h"
+#include "numeric/rng.h"
 
-namespace swarmgrid::strategy {
+namespace swarmgrid::numeric {
 
 namespace {
 
@@ -27,7 +28,7 @@ double gamma_p_series(double a, double x) {
     sum += term;
     if (std::fabs(term) < std::fabs(sum) * kEps) break;
   }
-  return sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
+  return sum * numeric::exp(-x + a * numeric::log(x) - numeric::log_gamma(a));
 }
 
 // NR §6.2 gcf: Q(a, x) by the continued fraction, evaluated with the modified Lentz method.
@@ -48,7 +49,7 @@ double gamma_q_fraction(double a, double x) {
     h *= del;
     if (std::fabs(del - 1.0) < kEps) break;
   }
-  return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
+  return numeric::exp(-x + a * numeric::log(x) - numeric::log_gamma(a)) * h;
 }
 
 // NR §6.4 betacf: the continued fraction of I_x(a, b), modified Lentz.
@@ -86,7 +87,7 @@ double beta_fraction(double a, double b, double x) {
 }  // namespace
 
 double normal_cdf(double x) {
-  return 0.5 * std::erfc(-x / std::sqrt(2.0));
+  return 0.5 * numeric::erfc(-x / std::sqrt(2.0));
 }
 
 double regularized_gamma_p(double a, double x) {
@@ -101,8 +102,9 @@ double regularized_beta(double a, double b, double x) {
     throw std::invalid_argument("regularized_beta needs a, b > 0 and 0 <= x <= 1.");
   }
   if (x == 0 || x == 1) return x;
-  const double front = std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
-                                a * std::log(x) + b * std::log1p(-x));
+  const double front =
+      numeric::exp(numeric::log_gamma(a + b) - numeric::log_gamma(a) - numeric::log_gamma(b) +
+                   a * numeric::log(x) + b * numeric::log1p(-x));
   // The fraction converges fast for x < (a + 1) / (a + b + 2); use the symmetry otherwise.
   if (x < (a + 1.0) / (a + b + 2.0)) return front * beta_fraction(a, b, x) / a;
   return 1.0 - front * beta_fraction(b, a, 1.0 - x) / b;
@@ -152,24 +154,24 @@ std::vector<double> mid_ranks(std::span<const double> values) {
   return ranks;
 }
 
-FriedmanResult friedman_test(const Eigen::MatrixXd& data) {
-  const Eigen::Index b = data.rows();
-  const Eigen::Index k = data.cols();
+FriedmanResult friedman_test(const BlockTable& data) {
+  const size_t b = data.blocks;
+  const size_t k = data.treatments;
   FriedmanResult result;
   result.rank_sums.assign(k, 0.0);
   if (b < 1 || k < 2) return result;
   double tie_sum = 0;  // sum over blocks and tie groups of t^3 - t
-  for (Eigen::Index i = 0; i < b; ++i) {
+  for (size_t i = 0; i < b; ++i) {
     std::vector<double> row(k);
-    for (Eigen::Index j = 0; j < k; ++j) row[j] = data(i, j);
+    for (size_t j = 0; j < k; ++j) row[j] = data(i, j);
     const std::vector<double> ranks = mid_ranks(row);
-    for (Eigen::Index j = 0; j < k; ++j) {
+    for (size_t j = 0; j < k; ++j) {
       result.rank_sums[j] += ranks[j];
       result.sum_squared_ranks += ranks[j] * ranks[j];
     }
     std::sort(row.begin(), row.end());
-    for (Eigen::Index j = 0; j < k;) {
-      Eigen::Index m = j + 1;
+    for (size_t j = 0; j < k;) {
+      size_t m = j + 1;
       while (m < k && row[m] == row[j]) ++m;
       const double t = static_cast<double>(m - j);
       tie_sum += t * t * t - t;
@@ -187,15 +189,15 @@ FriedmanResult friedman_test(const Eigen::MatrixXd& data) {
   return result;
 }
 
-std::vector<bool> race_survivors(const Eigen::MatrixXd& data, double confidence) {
-  const Eigen::Index b = data.rows();
-  const Eigen::Index k = data.cols();
+std::vector<bool> race_survivors(const BlockTable& data, double confidence) {
+  const size_t b = data.blocks;
+  const size_t k = data.treatments;
   std::vector<bool> keep(k, true);
   if (k < 2 || b < 2) return keep;
   const double alpha = 1.0 - confidence;
   if (k == 2) {
     std::vector<double> x(b), y(b);
-    for (Eigen::Index i = 0; i < b; ++i) x[i] = data(i, 0), y[i] = data(i, 1);
+    for (size_t i = 0; i < b; ++i) x[i] = data(i, 0), y[i] = data(i, 1);
     const WilcoxonResult w = wilcoxon_signed_rank(x, y);
     if (w.p_value < alpha) keep[w.w_plus > w.w_minus ? 0 : 1] = false;
     return keep;
@@ -209,7 +211,7 @@ std::vector<bool> race_survivors(const Eigen::MatrixXd& data, double confidence)
   const double spread = std::max(0.0, 2.0 * (bd * f.sum_squared_ranks - sum_r2) / df);
   const double critical = student_t_quantile(1.0 - alpha / 2, df) * std::sqrt(spread);
   const double best = *std::min_element(f.rank_sums.begin(), f.rank_sums.end());
-  for (Eigen::Index j = 0; j < k; ++j) keep[j] = f.rank_sums[j] - best <= critical;
+  for (size_t j = 0; j < k; ++j) keep[j] = f.rank_sums[j] - best <= critical;
   return keep;
 }
 
@@ -287,11 +289,11 @@ RatioInterval bootstrap_ratio_of_means(std::span<const double> numerator,
   };
   RatioInterval result;
   result.ratio = ratio_of([](size_t i) { return i; });
-  Rng rng = make_rng(seed);
+  Rng rng(seed);
   std::vector<double> ratios(resamples);
   std::vector<size_t> picks(n);
   for (int r = 0; r < resamples; ++r) {
-    for (size_t i = 0; i < n; ++i) picks[i] = uniform_index(rng, n);
+    for (size_t i = 0; i < n; ++i) picks[i] = rng.index(n);
     ratios[r] = ratio_of([&](size_t i) { return picks[i]; });
   }
   std::sort(ratios.begin(), ratios.end());
@@ -304,4 +306,4 @@ RatioInterval bootstrap_ratio_of_means(std::span<const double> numerator,
   return result;
 }
 
-}  // namespace swarmgrid::strategy
+}  // namespace swarmgrid::numeric

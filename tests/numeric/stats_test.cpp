@@ -1,7 +1,7 @@
 // The statistics against values computed independently: printed tables, textbook examples
 // worked in R's documentation, closed forms and small cases worked by hand.
 
-#include "strategy/stats.h"
+#include "numeric/stats.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <numbers>
 #include <vector>
 
-namespace swarmgrid::strategy {
+namespace swarmgrid::numeric {
 namespace {
 
 TEST(Distributions, NormalMatchesAbramowitzStegunTable26_1) {
@@ -59,7 +59,7 @@ TEST(Ranks, TiesGetTheMeanRank) {
 // Hollander & Wolfe (1973), Nonparametric Statistical Methods, pp. 139-140: times to round
 // first base by three methods for 22 players (the example of R's friedman.test). R gives
 // "Friedman chi-squared = 11.143, df = 2, p-value = 0.003805".
-Eigen::MatrixXd rounding_times() {
+BlockTable rounding_times() {
   const double data[22][3] = {
       {5.40, 5.50, 5.55}, {5.85, 5.70, 5.75}, {5.20, 5.60, 5.50}, {5.55, 5.50, 5.40},
       {5.90, 5.85, 5.70}, {5.45, 5.55, 5.60}, {5.40, 5.40, 5.35}, {5.45, 5.50, 5.35},
@@ -67,11 +67,9 @@ Eigen::MatrixXd rounding_times() {
       {5.60, 5.35, 5.45}, {5.05, 5.00, 4.95}, {5.50, 5.50, 5.40}, {5.45, 5.55, 5.50},
       {5.55, 5.55, 5.35}, {5.45, 5.50, 5.55}, {5.50, 5.45, 5.25}, {5.65, 5.60, 5.40},
       {5.70, 5.65, 5.55}, {6.30, 6.30, 6.25}};
-  Eigen::MatrixXd m(22, 3);
-  for (int i = 0; i < 22; ++i) {
-    for (int j = 0; j < 3; ++j) m(i, j) = data[i][j];
-  }
-  return m;
+  BlockTable t{22, 3, {}};
+  for (const auto& row : data) t.values.insert(t.values.end(), row, row + 3);
+  return t;
 }
 
 TEST(Friedman, RoundingFirstBaseExample) {
@@ -92,7 +90,7 @@ TEST(Friedman, ConoverPostTestOnTheRoundingExample) {
 }
 
 TEST(Friedman, AllTiedBlocksGiveNoEvidence) {
-  const Eigen::MatrixXd m = Eigen::MatrixXd::Ones(6, 4);
+  const BlockTable m{6, 4, std::vector<double>(24, 1.0)};
   const FriedmanResult r = friedman_test(m);
   EXPECT_EQ(r.p_value, 1.0);
   EXPECT_EQ(race_survivors(m, 0.95), std::vector<bool>(4, true));
@@ -206,4 +204,4 @@ TEST(Bootstrap, SameSeedSameIntervalAndItBracketsTheEstimate) {
 }
 
 }  // namespace
-}  // namespace swarmgrid::strategy
+}  // namespace swarmgrid::numeric
