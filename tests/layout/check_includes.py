@@ -9,8 +9,11 @@ The design document holds three marked blocks this script reads (and nothing els
   include-exceptions - `file` -> `<header>`  or  - cycle: `a/x` `a/y` ...
 A quoted include must resolve to a file of the tree whose folder the including folder may
 include; an angle-bracket include must be a C++ standard header (no extension, no folder), a
-POSIX header of the table's `system` row, or a header of a library the folder may use. The
-files (a header and its .cpp together) must not include each other in a cycle. Every failure
+POSIX header of the table's `system` row, or a header of a library the folder may use. A
+library header that arrives through another folder's header (transitively, e.g. <Eigen/Dense>
+behind "strategy/strategy.h") counts as included by the folder that includes that header, so
+it too must be in the including folder's row. The files (a header and its .cpp together) must
+not include each other in a cycle. Every failure
 is printed as file:line: reason; an exception that is no longer needed fails too, so the list
 only shrinks. Exit status 0 when the tree follows the table, 1 otherwise.
 """
@@ -162,13 +165,11 @@ def main():
     known = set(files)
     graph = {}
     used_exceptions = set()
+    # One pass reads every file: its quoted includes resolved to files of the tree, its angle
+    # includes resolved to libraries.
+    quoted, angled = {}, {}
     for path in files:
-        module = module_of(path)
-        if module not in modules:
-            errors.append("%s:1: folder '%s' is not in the dependency table of docs/design.md" % (path, module))
-            continue
-        row = modules[module]
-        graph.setdefault(unit(path), set())
+        quoted[path], angled[path] = [], []
         with open(os.path.join(root, path), encoding="utf-8", errors="replace") as f:
             for number, line in enumerate(f, 1):
                 m = INCLUDE.match(line)
@@ -182,28 +183,71 @@ def main():
                                   os.path.normpath(header),
                                   os.path.normpath(os.path.join("tests", "support", header))]
                     target = next((c for c in candidates if c in known), None)
-                    if target is None:
-                        if header not in GENERATED:
-                            errors.append("%s: no such file in the tree" % where)
-                        continue
-                    to = module_of(target)
-                    if to != module and to not in row["include"]:
-                        errors.append("%s: '%s' may not include '%s' (docs/design.md, dependency table)" % (where, module, to))
-                    if unit(target) != unit(path):
-                        graph[unit(path)].add(unit(target))
+                    if target is None and header not in GENERATED:
+                        errors.append("%s: no such file in the tree" % where)
+                    if target is not None:
+                        quoted[path].append((where, target))
                     continue
-                library = library_of(header, libraries)
-                if library is None:
-                    if "/" not in header and "." not in header:
-                        continue  # the C++ standard library
-                    errors.append("%s: <%s> is not in the library table of docs/design.md" % (where, header))
-                    continue
-                if library == "system" or library in row["use"]:
+                angled[path].append((where, header, library_of(header, libraries)))
+
+    # The libraries a file brings along: its own angle includes and, through its quoted
+    # includes, theirs; each with the chain of files it came through (memoised; a cycle is
+    # reported below and adds nothing twice).
+    brought, visiting = {}, set()
+
+    def libraries_through(path):
+        if path in brought:
+            return brought[path]
+        if path in visiting:
+            return {}
+        visiting.add(path)
+        found = {}
+        for _, header, library in angled[path]:
+            if library is not None and library != "system":
+                found.setdefault(library, (header, [path]))
+        for _, target in quoted[path]:
+            for library, (header, chain) in libraries_through(target).items():
+                found.setdefault(library, (header, [path] + chain))
+        visiting.discard(path)
+        brought[path] = found
+        return found
+
+    for path in files:
+        module = module_of(path)
+        if module not in modules:
+            errors.append("%s:1: folder '%s' is not in the dependency table of docs/design.md" % (path, module))
+            continue
+        row = modules[module]
+        graph.setdefault(unit(path), set())
+        for where, target in quoted[path]:
+            to = module_of(target)
+            if to != module and to not in row["include"]:
+                errors.append("%s: '%s' may not include '%s' (docs/design.md, dependency table)" % (where, module, to))
+            if unit(target) != unit(path):
+                graph[unit(path)].add(unit(target))
+            if to == module:
+                continue  # the folder's own headers are checked where they include
+            for library, (header, chain) in sorted(libraries_through(target).items()):
+                if library in row["use"]:
                     continue
                 if header in exceptions["headers"].get(path, ()):
                     used_exceptions.add((path, header))
                     continue
-                errors.append("%s: '%s' may not use %s (docs/design.md, dependency table)" % (where, module, library))
+                errors.append("%s: brings <%s> (%s, through %s) into '%s', which may not use %s "
+                              "(docs/design.md, dependency table)"
+                              % (where, header, library, " -> ".join(chain), module, library))
+        for where, header, library in angled[path]:
+            if library is None:
+                if "/" not in header and "." not in header:
+                    continue  # the C++ standard library
+                errors.append("%s: <%s> is not in the library table of docs/design.md" % (where, header))
+                continue
+            if library == "system" or library in row["use"]:
+                continue
+            if header in exceptions["headers"].get(path, ()):
+                used_exceptions.add((path, header))
+                continue
+            errors.append("%s: '%s' may not use %s (docs/design.md, dependency table)" % (where, module, library))
 
     for c in cycles(graph):
         if c in exceptions["cycles"]:

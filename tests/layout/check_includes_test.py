@@ -35,13 +35,22 @@ GOOD = {
 }
 
 BROKEN = [
-    # (file, text, expected fragment of the report)
-    ("low/a.cpp", '#include "low/a.h"\n#include "mid/b.h"\n', "low/a.cpp:2: #include \"mid/b.h\": 'low' may not include 'mid'"),
-    ("top/d.cpp", "#include <sqlite3.h>\n", "top/d.cpp:1: #include <sqlite3.h>: 'top' may not use sqlite"),
-    ("top/e.cpp", "#include <curl/curl.h>\n", "top/e.cpp:1: #include <curl/curl.h>: <curl/curl.h> is not in the library table"),
-    ("other/f.cpp", "\n", "other/f.cpp:1: folder 'other' is not in the dependency table"),
-    ("top/g.cpp", '#include "top/missing.h"\n', "top/g.cpp:1: #include \"top/missing.h\": no such file in the tree"),
-    ("mid/x.h", '#pragma once\n#include "mid/y.h"\n', "include cycle between mid/x, mid/y"),
+    # (files added to the good tree, expected fragment of the report)
+    ({"low/a.cpp": '#include "low/a.h"\n#include "mid/b.h"\n'},
+     "low/a.cpp:2: #include \"mid/b.h\": 'low' may not include 'mid'"),
+    ({"top/d.cpp": "#include <sqlite3.h>\n"}, "top/d.cpp:1: #include <sqlite3.h>: 'top' may not use sqlite"),
+    ({"top/e.cpp": "#include <curl/curl.h>\n"},
+     "top/e.cpp:1: #include <curl/curl.h>: <curl/curl.h> is not in the library table"),
+    ({"other/f.cpp": "\n"}, "other/f.cpp:1: folder 'other' is not in the dependency table"),
+    ({"top/g.cpp": '#include "top/missing.h"\n'},
+     "top/g.cpp:1: #include \"top/missing.h\": no such file in the tree"),
+    ({"mid/x.h": '#pragma once\n#include "mid/y.h"\n', "mid/y.h": '#pragma once\n#include "mid/x.h"\n'},
+     "include cycle between mid/x, mid/y"),
+    # A library that arrives through another folder's headers, which may use it, into a folder
+    # that may not: reported at the include with the chain it came through.
+    ({"mid/h.h": "#pragma once\n#include <sqlite3.h>\n", "mid/k.h": '#pragma once\n#include "mid/h.h"\n',
+      "top/t.cpp": '#include "low/a.h"\n#include "mid/k.h"\n'},
+     "top/t.cpp:2: #include \"mid/k.h\": brings <sqlite3.h> (sqlite, through mid/k.h -> mid/h.h) into 'top', which may not use sqlite"),
 ]
 
 
@@ -68,16 +77,22 @@ def main():
         if code != 0:
             print("the good tree was refused:\n" + out)
             failures += 1
-        for path, text, expected in BROKEN:
+        for added, expected in BROKEN:
             with tempfile.TemporaryDirectory() as broken:
-                files = dict(GOOD, **{"design.md": DESIGN, path: text})
-                if path == "mid/x.h":
-                    files["mid/y.h"] = '#pragma once\n#include "mid/x.h"\n'
-                write(broken, files)
+                write(broken, dict(GOOD, **{"design.md": DESIGN}, **added))
                 code, out = run(check, broken)
                 if code == 0 or expected not in out:
-                    print("%s: expected a failure saying\n  %s\ngot (exit %d):\n%s" % (path, expected, code, out))
+                    print("%s: expected a failure saying\n  %s\ngot (exit %d):\n%s"
+                          % (", ".join(sorted(added)), expected, code, out))
                     failures += 1
+        # The same headers included where the library is allowed pass: mid may use sqlite.
+        with tempfile.TemporaryDirectory() as allowed:
+            write(allowed, dict(GOOD, **{"design.md": DESIGN, "mid/h.h": "#pragma once\n#include <sqlite3.h>\n",
+                                         "mid/c.cpp": '#include "mid/h.h"\n'}))
+            code, out = run(check, allowed)
+            if code != 0:
+                print("a library used where it is allowed was refused:\n" + out)
+                failures += 1
         # An exception that is no longer needed fails too.
         with tempfile.TemporaryDirectory() as stale:
             design = DESIGN.replace("<!-- include-exceptions: end -->",
