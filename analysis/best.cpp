@@ -62,7 +62,7 @@ Table query_best(Store& store, int64_t top, int64_t min_n) {
        {"generation", "phase", "n", "mean_cost", "ln_mean_cost", "sem_cost", "strategy_best"}) {
     table.columns.emplace_back(c);
   }
-  const bool method = store.spec().adaptive();
+  const bool method = store.spec().method_search() != nullptr;
   const std::vector<Entry> entries = method ? method_entries(store) : grid_entries(store);
   const std::optional<int64_t> strategy_best = store.strategy_best();
   std::vector<std::pair<double, size_t>> order;

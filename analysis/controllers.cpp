@@ -34,8 +34,9 @@ constexpr double kPcTime = 1800, kTimeTolerance = 1e-6;
 }  // namespace
 
 bool is_controller_comparison(const Spec& spec) {
-  if (spec.adaptive()) return false;
-  for (const Axis& axis : spec.axes) {
+  const GridSearch* grid = spec.grid();
+  if (grid == nullptr) return false;
+  for (const Axis& axis : grid->axes) {
     bool vl2 = false, vr2 = false;
     for (const AxisField& f : axis.fields) {
       vl2 = vl2 || f.field == "controller.vl2";

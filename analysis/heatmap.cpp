@@ -17,13 +17,20 @@ const AxisField& resolve_field(const Spec& spec, const std::string& name) {
                               "\" (axes: " + (names.empty() ? "none" : names) + ").");
 }
 
+// The axes a heatmap may draw and pin: a grid's (a method search has none).
+const std::vector<Axis>& axes_of(const Spec& spec) {
+  static const std::vector<Axis> none;
+  const GridSearch* grid = spec.grid();
+  return grid ? grid->axes : none;
+}
+
 size_t axis_of(const Spec& spec, const AxisField& field) {
-  for (size_t a = 0; a < spec.axes.size(); ++a) {
-    for (const AxisField& f : spec.axes[a].fields) {
+  for (size_t a = 0; a < axes_of(spec).size(); ++a) {
+    for (const AxisField& f : axes_of(spec)[a].fields) {
       if (&f == &field) return a;
     }
   }
-  return spec.axes.size();
+  return axes_of(spec).size();
 }
 
 Value parse_fix_value(const AxisField& f, const std::string& text) {
@@ -51,18 +58,18 @@ Value parse_fix_value(const AxisField& f, const std::string& text) {
 struct PlotAxes {
   const AxisField* x = nullptr;
   const AxisField* y = nullptr;
-  size_t x_axis = 0, y_axis = 0;  // indices into spec.axes
+  size_t x_axis = 0, y_axis = 0;  // indices into the grid's axes
 };
 
 // The two axes drawn: as named, or the first two; never two fields of one zipped axis.
 PlotAxes choose_axes(const Spec& spec, const std::string& x_name, const std::string& y_name) {
-  if (spec.axes.size() < 2 && (x_name.empty() || y_name.empty())) {
+  if (axes_of(spec).size() < 2 && (x_name.empty() || y_name.empty())) {
     throw std::invalid_argument("search \"" + spec.name +
                                 "\" has fewer than two axes; a heatmap needs two.");
   }
   PlotAxes p;
-  p.x = &resolve_field(spec, x_name.empty() ? spec.axes[0].fields[0].column : x_name);
-  p.y = &resolve_field(spec, y_name.empty() ? spec.axes[1].fields[0].column : y_name);
+  p.x = &resolve_field(spec, x_name.empty() ? axes_of(spec)[0].fields[0].column : x_name);
+  p.y = &resolve_field(spec, y_name.empty() ? axes_of(spec)[1].fields[0].column : y_name);
   p.x_axis = axis_of(spec, *p.x);
   p.y_axis = axis_of(spec, *p.y);
   if (p.x_axis == p.y_axis) {
@@ -77,7 +84,7 @@ PlotAxes choose_axes(const Spec& spec, const std::string& x_name, const std::str
 std::vector<AxisPin> pin_other_axes(const Spec& spec, const PlotAxes& p,
                                     const std::vector<std::pair<std::string, std::string>>& fixed) {
   std::vector<AxisPin> pins;
-  std::vector<bool> pinned(spec.axes.size(), false);
+  std::vector<bool> pinned(axes_of(spec).size(), false);
   for (const auto& [name, text] : fixed) {
     const AxisField& f = resolve_field(spec, name);
     const size_t a = axis_of(spec, f);
@@ -87,10 +94,11 @@ std::vector<AxisPin> pin_other_axes(const Spec& spec, const PlotAxes& p,
     pins.push_back({&f, parse_fix_value(f, text)});
     pinned[a] = true;
   }
-  for (size_t a = 0; a < spec.axes.size(); ++a) {
-    if (a == p.x_axis || a == p.y_axis || pinned[a] || spec.axes[a].size() <= 1) continue;
-    const AxisField& f = spec.axes[a].fields[0];
-    throw std::invalid_argument("axis " + f.column + " has " + std::to_string(spec.axes[a].size()) +
+  for (size_t a = 0; a < axes_of(spec).size(); ++a) {
+    if (a == p.x_axis || a == p.y_axis || pinned[a] || axes_of(spec)[a].size() <= 1) continue;
+    const AxisField& f = axes_of(spec)[a].fields[0];
+    throw std::invalid_argument("axis " + f.column + " has " +
+                                std::to_string(axes_of(spec)[a].size()) +
                                 " values; pin it with --fix " + f.column + "=" + f.values[0].str() +
                                 " (or another of its values).");
   }

@@ -4,7 +4,7 @@
 
 namespace swarmgrid::coordinator {
 
-MethodSearch::MethodSearch(Store& store) : spec_(store.spec()) {
+MethodSearch::MethodSearch(Store& store) {
   if (const std::optional<StepRow> last = store.last_step()) {
     strategy_ = strategy::restore_strategy(last->state);
     stored_ = true;
@@ -24,8 +24,9 @@ MethodSearch::MethodSearch(Store& store) : spec_(store.spec()) {
     }
     return;
   }
-  strategy_ = strategy::make_strategy(spec_.method, search_box(spec_),
-                                      strategy::SeedRange{spec_.seed_first, spec_.seed_count});
+  const swarmgrid::MethodSearch& search = *store.spec().method_search();
+  strategy_ = strategy::make_strategy(search.method, search_box(search),
+                                      strategy::SeedRange{search.seed_first, search.seed_count});
 }
 
 std::optional<StrategyStep> MethodSearch::start(int64_t next_job) {

@@ -20,7 +20,8 @@ namespace swarmgrid::coordinator {
 class MethodSearch {
  public:
   // From a store of a method search (before it moves to the writer thread): the last stored
-  // step and its batch's stored costs, or a new strategy when the store has no step yet.
+  // step and its batch's stored costs, or a new strategy when the store has no step yet. Keeps
+  // no reference to the store, which then moves to the writer.
   explicit MethodSearch(Store& store);
 
   // The step to commit at start: the first batch of a new search, or the next one when the
@@ -37,7 +38,6 @@ class MethodSearch {
   std::optional<StrategyStep> advance(int64_t next_job);
   StrategyStep make_step(int64_t next_job, int64_t known_candidates);
 
-  const Spec& spec_;
   std::unique_ptr<strategy::Strategy> strategy_;
   bool stored_ = false;    // the current step is in the store
   int64_t step_ = 0;       // completed batches

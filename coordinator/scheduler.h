@@ -95,7 +95,7 @@ class Scheduler {
     next_token_ = static_cast<int64_t>(rng_() >> 12);  // [0, 2^52): far from the 2^53 cap
 
     std::optional<StrategyStep> first;
-    if (spec_.adaptive()) {
+    if (spec_.method_search() != nullptr) {
       method_.emplace(store);
       first = method_->start(static_cast<int64_t>(jobs_.size()));
     }

@@ -144,7 +144,7 @@ void write_method_files(std::vector<Store>& methods, Output& out, ReportFindings
       if (m.all.rows[i][static_cast<size_t>(col)] == 1) m.best_row = i;
     }
     m.curve = convergence_curve(store.convergence_steps());
-    lines.push_back({store.spec().method.value("name", std::string("method")) + " (" +
+    lines.push_back({store.spec().method_search()->method_name() + " (" +
                          fs::path(store.path()).filename().string() + ")",
                      m.curve});
     f.methods.push_back(std::move(m));
@@ -169,7 +169,7 @@ void name_controllers(Inputs& in, ComparisonFindings& c) {
     const std::string label = "best of " + method.spec().name;
     c.names.push_back({label, *best});
     c.names.push_back({"mirror of " + label, mirrored(*best)});
-    c.bests.push_back({label, method.spec().method.value("name", std::string()), *best});
+    c.bests.push_back({label, method.spec().method_search()->method_name(), *best});
   }
 }
 
@@ -222,7 +222,7 @@ void write_snapshots(const ReportOptions& o, Output& out) {
 
 ReportKind detect_kind(const Spec& spec, const std::string& path) {
   // First: a method search's space, or a comparison's zip, may hold controller.vl2 and vr2 too.
-  if (spec.adaptive()) return ReportKind::method;
+  if (spec.method_search() != nullptr) return ReportKind::method;
   if (is_controller_comparison(spec)) return ReportKind::comparison;
   if (spec.find_field("controller.vl2") != nullptr &&
       spec.find_field("controller.vr2") != nullptr) {

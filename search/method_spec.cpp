@@ -16,11 +16,11 @@ namespace {
 using nlohmann::json;
 
 // A method search has a space and a method, and no axes.
-void check_method_keys(const json& j, const Spec& spec) {
+void check_method_keys(const json& j, bool with_axes) {
   if (!j.contains("method"))
     fail("spec key space needs a method (e.g. {\"name\": \"cmaes\", ...}).");
   if (!j.contains("space")) fail("spec key method needs a space (the fields it searches).");
-  if (!spec.axes.empty()) {
+  if (with_axes) {
     fail("spec key axes cannot be combined with a method: a method search proposes its own jobs.");
   }
 }
@@ -133,7 +133,7 @@ std::vector<SpaceField> parse_space(const json& space, const sim::Scenario& base
 }
 
 // "seeds": {"first": F, "count": C} or a count N for 1..N, staying below 2^63.
-void parse_seed_range(const json& j, Spec& spec) {
+void parse_seed_range(const json& j, MethodSearch& spec) {
   if (!j.contains("seeds")) {
     fail(
         "spec key seeds is missing (the range the method draws from: {\"first\": F, "
@@ -166,7 +166,7 @@ void parse_seed_range(const json& j, Spec& spec) {
 }
 
 // "method": an object the strategy factory accepts for this space and seed range.
-void parse_method(const json& method, Spec& spec) {
+void parse_method(const json& method, MethodSearch& spec) {
   if (!method.is_object()) fail("spec key method must be an object, not " + describe(method) + ".");
   spec.method = method;
   try {
@@ -180,24 +180,39 @@ void parse_method(const json& method, Spec& spec) {
 
 }  // namespace
 
-void parse_method_search(const json& j, Spec& spec,
-                         const std::map<std::string, FieldKind>& fields) {
-  check_method_keys(j, spec);
-  spec.space = parse_space(j["space"], spec.base, fields);
-  parse_seed_range(j, spec);
-  parse_method(j["method"], spec);
+MethodSearch parse_method_search(const json& j, const sim::Scenario& base, bool with_axes) {
+  check_method_keys(j, with_axes);
+  MethodSearch search;
+  search.space = parse_space(j["space"], base, scenario_field_kinds(base));
+  parse_seed_range(j, search);
+  parse_method(j["method"], search);
+  return search;
 }
 
-void write_method_search(const Spec& spec, nlohmann::json& j) {
+void write_method_search(const MethodSearch& search, nlohmann::json& j) {
   json space = json::array();
-  for (const SpaceField& f : spec.space) {
+  for (const SpaceField& f : search.space) {
     space.push_back(
         {{"field", f.axis.field}, {"min", f.min}, {"max", f.max}, {"column", f.axis.column}});
   }
   j["space"] = std::move(space);
-  j["method"] = spec.method;
-  j["seeds"] = {{"first", spec.seed_first}, {"count", spec.seed_count}};
-  if (spec.series_every > 0) j["series_every"] = spec.series_every;
+  j["method"] = search.method;
+  j["seeds"] = {{"first", search.seed_first}, {"count", search.seed_count}};
+}
+
+std::string method_change_error(const Spec& stored, const Spec& given) {
+  // A method's decisions depend on everything it was given: nothing may change.
+  const json a = spec_to_json(stored), b = spec_to_json(given);
+  for (const char* key : {"scenario", "space", "method", "seeds", "series_every"}) {
+    const json none;
+    const json& x = a.contains(key) ? a[key] : none;
+    const json& y = b.contains(key) ? b[key] : none;
+    if (x != y) {
+      return std::string("spec key ") + key + " differs (stored " + x.dump() + ", given " +
+             y.dump() + "); a method search cannot be changed or extended.";
+    }
+  }
+  return {};
 }
 
 }  // namespace swarmgrid::spec_detail

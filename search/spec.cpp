@@ -54,19 +54,32 @@ std::string tuple_text(const std::vector<Value>& t) {
 
 // ---- Spec -------------------------------------------------------------------------------
 
-int64_t Spec::cells() const {
-  if (adaptive()) return 0;
+int64_t GridSearch::cells() const {
   int64_t n = 1;
   for (const Axis& a : axes) n *= static_cast<int64_t>(a.size());
   return n;
 }
 
+int64_t Spec::cells() const {
+  const GridSearch* g = grid();
+  return g ? g->cells() : 0;
+}
+
+int64_t Spec::jobs() const {
+  const GridSearch* g = grid();
+  return g ? g->jobs() : 0;
+}
+
 std::vector<const AxisField*> Spec::fields() const {
   std::vector<const AxisField*> out;
-  for (const Axis& a : axes) {
-    for (const AxisField& f : a.fields) out.push_back(&f);
+  if (const GridSearch* g = grid()) {
+    for (const Axis& a : g->axes) {
+      for (const AxisField& f : a.fields) out.push_back(&f);
+    }
   }
-  for (const SpaceField& s : space) out.push_back(&s.axis);
+  if (const MethodSearch* m = method_search()) {
+    for (const SpaceField& s : m->space) out.push_back(&s.axis);
+  }
   return out;
 }
 

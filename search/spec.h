@@ -11,6 +11,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include "common/decimal.h"
@@ -76,27 +77,46 @@ struct SpaceField {
 // the decimal its jobs carry (1e-6 of full wheel speed is far below the motor noise).
 inline constexpr int kSpaceDecimals = 6;
 
-struct Spec {
-  std::string name;             // [A-Za-z0-9._-]+
-  std::string description;      // free text, optional
-  sim::Scenario base;           // the base scenario (spec key "scenario" applied to the defaults)
+// A grid search: every job is known in advance, the cartesian product of the axes' values and
+// the seeds (enumerate_jobs). Its resume rule lets a stored grid gain values and seeds
+// (search/grid_spec.cpp).
+struct GridSearch {
   std::vector<Axis> axes;       // in spec order; the first is the outermost loop
   std::vector<uint64_t> seeds;  // distinct; "seeds": N means 1..N
-  double series_every = 0;      // simulated seconds between time-series rows; 0: no series
+  int64_t cells() const;        // product of the axis sizes (1 with no axes)
+  int64_t jobs() const { return cells() * static_cast<int64_t>(seeds.size()); }
+};
 
-  // A method search (docs/spec.md "Method searches"): instead of axes, a method
-  // (strategy/strategy.h) proposes the jobs batch by batch over `space`, drawing its seeds in
-  // order from seed_first .. seed_first + seed_count - 1; `seeds` stays empty. A grid has a
-  // null method and no space.
+// A method search (docs/spec.md "Method searches"): a method (strategy/strategy.h) proposes the
+// jobs batch by batch over `space`, drawing its seeds in order from seed_first .. seed_first +
+// seed_count - 1. Nothing of it may change once stored (search/method_spec.cpp).
+struct MethodSearch {
   std::vector<SpaceField> space;
-  nlohmann::json method;
+  nlohmann::json method;  // an object with at least "name" and "budget"
   uint64_t seed_first = 0;
   uint64_t seed_count = 0;
-  bool adaptive() const { return !method.is_null(); }
+  std::string method_name() const { return method.value("name", std::string()); }
+};
 
-  int64_t cells() const;  // product of the axis sizes (1 with no axes; 0 for a method search)
-  int64_t jobs() const { return cells() * static_cast<int64_t>(seeds.size()); }
-  // Every swept field in spec order (zipped fields in their zip order), then the space's fields.
+// The kind of a search: what decides how its jobs come about, how they are stored, when it may
+// be resumed or extended, and which report section reads it. Code that behaves differently per
+// kind visits this variant (or asks grid() / method_search()); everything else is shared.
+using SearchKind = std::variant<GridSearch, MethodSearch>;
+
+struct Spec {
+  std::string name;         // [A-Za-z0-9._-]+
+  std::string description;  // free text, optional
+  sim::Scenario base;       // the base scenario (spec key "scenario" applied to the defaults)
+  double series_every = 0;  // simulated seconds between time-series rows; 0: no series
+  SearchKind kind;          // a grid unless the spec names a method
+
+  const GridSearch* grid() const { return std::get_if<GridSearch>(&kind); }
+  const MethodSearch* method_search() const { return std::get_if<MethodSearch>(&kind); }
+
+  // A grid's cells and jobs; 0 for a method search, whose jobs come batch by batch.
+  int64_t cells() const;
+  int64_t jobs() const;
+  // Every swept field in spec order (zipped fields in their zip order), or the space's fields.
   std::vector<const AxisField*> fields() const;
   // The field whose `field` or `column` equals `name`, nullptr when none.
   const AxisField* find_field(std::string_view name) const;
@@ -140,7 +160,7 @@ struct Job {
 
 std::vector<Job> enumerate_jobs(const Spec& spec);  // none for a method search
 // The box a method search searches (its space), candidates rounded to kSpaceDecimals.
-strategy::Box search_box(const Spec& spec);
+strategy::Box search_box(const MethodSearch& search);
 // Job `index` of enumerate_jobs(spec) without building the others. Throws std::out_of_range.
 Job job_at(const Spec& spec, int64_t index);
 // Canonical identity of a job: "controller.vl2=-0.9;controller.vr2=1;seed=3" (fields in spec
@@ -149,6 +169,9 @@ std::string job_key(const Spec& spec, std::span<const Value> values, uint64_t se
 inline std::string job_key(const Spec& spec, const Job& job) {
   return job_key(spec, job.values, job.seed);
 }
+// The job key of a method search: "candidate=C;" and the job_key of its values and seed (two
+// candidates may coincide, e.g. both projected onto the same corner of the box).
+std::string method_job_key(const Spec& spec, int64_t candidate, const Job& job);
 // The scenario JSON of a job (base scenario with the job's axis values applied), as
 // scenario_to_json writes it: what a worker receives.
 nlohmann::json job_scenario_json(const Spec& spec, std::span<const Value> values);
@@ -162,6 +185,8 @@ inline sim::Scenario job_scenario(const Spec& spec, const Job& job) {
 // Why `stored` cannot be continued with `given`: empty when they are equal or `given` only adds
 // axis values or seeds; otherwise one sentence saying what differs.
 std::string spec_change_error(const Spec& stored, const Spec& given);
+// "a grid" or "a method search", for sentences.
+std::string kind_text(const Spec& spec);
 // True when `given` has values or seeds that `stored` lacks (and spec_change_error is empty).
 bool spec_extends(const Spec& stored, const Spec& given);
 

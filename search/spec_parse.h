@@ -1,9 +1,9 @@
 #pragma once
 
-// What the files of the spec reader and writer share (defined in search/spec_parse.cpp):
-// search/spec_reader.cpp reads grid searches, search/spec_writer.cpp writes any spec back, and
-// search/method_spec.cpp reads and writes the space, seed range and method of a method search,
-// with the same sentences for the same mistakes.
+// What the files of the spec reader and writer share: the sentences and checks of
+// search/spec_parse.cpp, the axis reader and writer every kind may use (search/spec_reader.cpp,
+// search/spec_writer.cpp), and each kind's own part: search/grid_spec.cpp for a grid,
+// search/method_spec.cpp for a method search, with the same sentences for the same mistakes.
 
 #include <initializer_list>
 #include <map>
@@ -35,13 +35,29 @@ bool coupled_field(const std::string& field);
 // Gives each field without a column its default name and refuses clashes.
 void assign_columns(std::vector<Axis>& axes);
 
-// "space", "seeds" and "method" of a method search into `spec` (its axes already parsed: they
-// must be absent). `fields` are the scenario's leaf paths with their kinds.
-void parse_method_search(const nlohmann::json& j, Spec& spec,
-                         const std::map<std::string, FieldKind>& fields);
+// The axes of a spec's "axes" list (each field swept once, every value valid, columns named):
+// what a grid sweeps. `base` is the scenario the values apply to.
+std::vector<Axis> parse_axes_list(const nlohmann::json& axes, const sim::Scenario& base);
+// Their canonical JSON: explicit "values" lists, zips kept, columns only when not the default.
+nlohmann::json axes_json(const std::vector<Axis>& axes);
+// The scenario's leaf paths ("groups", "controller.vl2") with their kinds.
+std::map<std::string, FieldKind> scenario_field_kinds(const sim::Scenario& base);
 
-// The canonical JSON of a method search's space, method, seeds and series_every, into `j`
-// (which holds its name, description and scenario already).
-void write_method_search(const Spec& spec, nlohmann::json& j);
+// A grid search (search/grid_spec.cpp): its axes (already read) and "seeds"; its canonical JSON
+// into `j`; why a stored grid cannot be continued with `given` (both grids; empty when it can), and
+// whether `given` adds values or seeds.
+GridSearch parse_grid_search(const nlohmann::json& j, std::vector<Axis> axes);
+void write_grid_search(const GridSearch& grid, nlohmann::json& j);
+std::string grid_change_error(const Spec& stored, const Spec& given);
+bool grid_extends(const GridSearch& stored, const GridSearch& given);
+
+// A method search (search/method_spec.cpp): "space", "seeds" and "method" (`with_axes`: the spec
+// also swept axes, which a method search refuses); its
+// canonical JSON into `j`; why a stored method search cannot be continued with `given` (both
+// method searches; nothing may change).
+MethodSearch parse_method_search(const nlohmann::json& j, const sim::Scenario& base,
+                                 bool with_axes);
+void write_method_search(const MethodSearch& search, nlohmann::json& j);
+std::string method_change_error(const Spec& stored, const Spec& given);
 
 }  // namespace swarmgrid::spec_detail

@@ -1,5 +1,6 @@
-// Reading a spec: a grid search's scenario, axes and seeds here, a method search's space, seeds
-// and method in search/method_spec.cpp.
+// Reading a spec: what every kind shares (name, description, scenario, series_every, and the
+// axes and values a grid sweeps), then the kind's own keys: a grid's in search/grid_spec.cpp, a
+// method search's in search/method_spec.cpp.
 
 #include <algorithm>
 #include <cctype>
@@ -23,8 +24,6 @@ using nlohmann::json;
 using namespace spec_detail;
 
 constexpr int64_t kMaxAxisValues = 1'000'000;
-constexpr int64_t kMaxJobs = 100'000'000;
-constexpr int64_t kMaxSeeds = 1'000'000;
 
 // Leaf paths of the scenario JSON ("groups", "controller.vl2") with their kinds.
 std::map<std::string, FieldKind> scenario_fields(const sim::Scenario& base) {
@@ -321,43 +320,6 @@ std::vector<Axis> parse_axes(const json& axes, const sim::Scenario& base) {
   return out;
 }
 
-// "seeds": N means 1..N; a list gives distinct seeds below 2^63 (the store keeps int64).
-std::vector<uint64_t> parse_seeds(const json& j) {
-  if (!j.contains("seeds"))
-    fail("spec key seeds is missing (a count N for seeds 1..N, or a list).");
-  const json& seeds = j["seeds"];
-  std::vector<uint64_t> out;
-  if (seeds.is_number_integer()) {
-    const int64_t n = seeds.get<int64_t>();
-    if (n < 1 || n > kMaxSeeds) {
-      fail("spec key seeds must be a count from 1 to 1000000, not " + seeds.dump() + ".");
-    }
-    for (int64_t s = 1; s <= n; ++s) out.push_back(static_cast<uint64_t>(s));
-    return out;
-  }
-  if (!seeds.is_array()) {
-    fail("spec key seeds must be a count or a list of seeds, not " + describe(seeds) + ".");
-  }
-  if (seeds.empty()) fail("spec key seeds must not be an empty list.");
-  if (static_cast<int64_t>(seeds.size()) > kMaxSeeds)
-    fail("spec key seeds lists more than 1000000 seeds.");
-  std::set<uint64_t> seen;
-  for (size_t i = 0; i < seeds.size(); ++i) {
-    if (!seeds[i].is_number_integer() ||
-        (!seeds[i].is_number_unsigned() && seeds[i].get<int64_t>() < 0)) {
-      fail("spec key seeds[" + std::to_string(i) + "] must be a whole number ≥ 0, not " +
-           describe(seeds[i]) + ".");
-    }
-    const auto s = seeds[i].get<uint64_t>();
-    if (s > static_cast<uint64_t>(std::numeric_limits<int64_t>::max())) {
-      fail("spec key seeds[" + std::to_string(i) + "] must be below 2^63.");
-    }
-    if (!seen.insert(s).second) fail("spec key seeds lists seed " + std::to_string(s) + " twice.");
-    out.push_back(s);
-  }
-  return out;
-}
-
 double parse_series_every(const json& se) {
   if (!se.is_number())
     fail("spec key series_every must be a number of simulated seconds, not " + describe(se) + ".");
@@ -368,18 +330,6 @@ double parse_series_every(const json& se) {
     fail("spec key series_every must be 0 or a positive multiple of 0.1 s, not " + d.str() + ".");
   }
   return d.to_double();
-}
-
-// At most kMaxJobs jobs, counted without overflow.
-void check_job_count(const Spec& spec) {
-  int64_t total = static_cast<int64_t>(spec.seeds.size());
-  for (const Axis& a : spec.axes) {
-    if (total > kMaxJobs / static_cast<int64_t>(a.size())) {
-      fail("spec key axes makes more than 100000000 jobs.");
-    }
-    total *= static_cast<int64_t>(a.size());
-  }
-  if (total > kMaxJobs) fail("spec key axes makes more than 100000000 jobs.");
 }
 
 // `swarmgrid spec show` writes "cells" and "jobs"; read back, they must still be right.
@@ -396,6 +346,18 @@ void check_totals(const json& j, const Spec& spec) {
 
 }  // namespace
 
+namespace spec_detail {
+
+std::vector<Axis> parse_axes_list(const json& axes, const sim::Scenario& base) {
+  return parse_axes(axes, base);
+}
+
+std::map<std::string, FieldKind> scenario_field_kinds(const sim::Scenario& base) {
+  return scenario_fields(base);
+}
+
+}  // namespace spec_detail
+
 Spec parse_spec(const nlohmann::json& j, std::string_view origin) {
   try {
     if (!j.is_object()) fail("a spec must be a JSON object, not " + describe(j) + ".");
@@ -406,14 +368,14 @@ Spec parse_spec(const nlohmann::json& j, std::string_view origin) {
     spec.name = parse_name(j);
     spec.description = parse_description(j);
     if (j.contains("scenario")) spec.base = parse_base_scenario(j["scenario"]);
-    if (j.contains("axes")) spec.axes = parse_axes(j["axes"], spec.base);
+    std::vector<Axis> axes;
+    if (j.contains("axes")) axes = parse_axes(j["axes"], spec.base);
     if (j.contains("method") || j.contains("space")) {
-      parse_method_search(j, spec, scenario_fields(spec.base));
+      spec.kind = parse_method_search(j, spec.base, !axes.empty());
     } else {
-      spec.seeds = parse_seeds(j);
+      spec.kind = parse_grid_search(j, std::move(axes));
     }
     if (j.contains("series_every")) spec.series_every = parse_series_every(j["series_every"]);
-    check_job_count(spec);
     check_totals(j, spec);
     return spec;
   } catch (const std::invalid_argument& e) {

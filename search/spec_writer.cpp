@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/overloaded.h"
 #include "search/scenario_json.h"
 #include "search/spec.h"
 #include "search/spec_parse.h"
@@ -17,8 +18,8 @@ using namespace spec_detail;
 // Columns are written only when some axis has one other than its default name, and then for
 // every field (a default depends on the names of the others): parse_spec must give them back,
 // or a stored search with custom columns could never be resumed.
-bool has_custom_columns(const Spec& spec) {
-  std::vector<Axis> implicit = spec.axes;
+bool has_custom_columns(const std::vector<Axis>& axes) {
+  std::vector<Axis> implicit = axes;
   for (Axis& a : implicit) {
     for (AxisField& f : a.fields) f.column.clear();
   }
@@ -29,7 +30,7 @@ bool has_custom_columns(const Spec& spec) {
   }
   for (size_t i = 0; i < implicit.size(); ++i) {
     for (size_t k = 0; k < implicit[i].fields.size(); ++k) {
-      if (implicit[i].fields[k].column != spec.axes[i].fields[k].column) return true;
+      if (implicit[i].fields[k].column != axes[i].fields[k].column) return true;
     }
   }
   return false;
@@ -37,17 +38,11 @@ bool has_custom_columns(const Spec& spec) {
 
 }  // namespace
 
-nlohmann::json spec_to_json(const Spec& spec) {
-  json j = json::object();
-  j["name"] = spec.name;
-  if (!spec.description.empty()) j["description"] = spec.description;
-  j["scenario"] = scenario_to_json(spec.base);
-  if (spec.adaptive()) {
-    write_method_search(spec, j);
-    return j;
-  }
-  json axes = json::array();
-  const bool custom_columns = has_custom_columns(spec);
+namespace spec_detail {
+
+json axes_json(const std::vector<Axis>& axes) {
+  json out = json::array();
+  const bool custom_columns = has_custom_columns(axes);
   auto field_json = [custom_columns](const AxisField& f) {
     json a = json::object();
     a["field"] = f.field;
@@ -64,23 +59,28 @@ nlohmann::json spec_to_json(const Spec& spec) {
     if (custom_columns) a["column"] = f.column;
     return a;
   };
-  for (const Axis& axis : spec.axes) {
+  for (const Axis& axis : axes) {
     if (axis.zipped()) {
       json zip = json::array();
       for (const AxisField& f : axis.fields) zip.push_back(field_json(f));
-      axes.push_back(json{{"zip", std::move(zip)}});
+      out.push_back(json{{"zip", std::move(zip)}});
     } else {
-      axes.push_back(field_json(axis.fields.front()));
+      out.push_back(field_json(axis.fields.front()));
     }
   }
-  j["axes"] = std::move(axes);
-  bool contiguous = true;
-  for (size_t i = 0; i < spec.seeds.size(); ++i) contiguous = contiguous && spec.seeds[i] == i + 1;
-  if (contiguous) {
-    j["seeds"] = spec.seeds.size();
-  } else {
-    j["seeds"] = spec.seeds;
-  }
+  return out;
+}
+
+}  // namespace spec_detail
+
+nlohmann::json spec_to_json(const Spec& spec) {
+  json j = json::object();
+  j["name"] = spec.name;
+  if (!spec.description.empty()) j["description"] = spec.description;
+  j["scenario"] = scenario_to_json(spec.base);
+  std::visit(overloaded{[&](const GridSearch& g) { write_grid_search(g, j); },
+                        [&](const MethodSearch& m) { write_method_search(m, j); }},
+             spec.kind);
   if (spec.series_every > 0) j["series_every"] = spec.series_every;
   return j;
 }

@@ -37,9 +37,16 @@ json values_json(const AxisField& f, const std::vector<Value>& values) {
   return out;
 }
 
+// A grid's axes (a method search has none: its fields are a space, named by its strategy).
+const std::vector<Axis>& grid_axes(const Spec& spec) {
+  static const std::vector<Axis> none;
+  const GridSearch* grid = spec.grid();
+  return grid ? grid->axes : none;
+}
+
 json axes_json(const Spec& spec) {
   json out = json::array();
-  for (const Axis& axis : spec.axes) {
+  for (const Axis& axis : grid_axes(spec)) {
     json fields = json::array();
     for (const AxisField& f : axis.fields) {
       fields.push_back({{"field", f.field},
@@ -174,7 +181,8 @@ json overview_json(Store& store, double now, const WorkerTally& tally) {
   out["description"] = store.spec().description;
   out["spec"] = info.spec_json;
   out["axes"] = axes_json(store.spec());
-  out["seeds"] = store.spec().seeds.size();
+  const GridSearch* grid = store.spec().grid();
+  out["seeds"] = grid ? grid->seeds.size() : 0;
   out["sim_version"] = info.sim_version;
   out["created_at"] = info.created_at;
   out["updated_at"] = info.updated_at;
@@ -286,8 +294,8 @@ struct HeatmapAxes {
 
 HeatmapAxes heatmap_axes(const Spec& spec, const HeatmapRequest& r) {
   HeatmapAxes a;
-  a.x = &field_or_400(spec, r.x.empty() ? spec.axes[0].fields[0].column : r.x, "x");
-  a.y = &field_or_400(spec, r.y.empty() ? spec.axes[1].fields[0].column : r.y, "y");
+  a.x = &field_or_400(spec, r.x.empty() ? grid_axes(spec)[0].fields[0].column : r.x, "x");
+  a.y = &field_or_400(spec, r.y.empty() ? grid_axes(spec)[1].fields[0].column : r.y, "y");
   for (const auto& [name, text] : r.fixed) {
     const AxisField& f = field_or_400(spec, name, "fix");
     a.pins.emplace_back(&f, value_on(f, text, "fix=" + name));
@@ -385,7 +393,7 @@ json cell_json(Store& store, const Params& params, const Table& cells) {
     wanted[i] = value_on(f, text, name);
   }
   // Every axis with more than one value must be named (one field of a zipped axis is enough).
-  for (const Axis& axis : spec.axes) {
+  for (const Axis& axis : grid_axes(spec)) {
     if (axis.size() <= 1) continue;
     bool named = false;
     for (const AxisField& f : axis.fields) {
@@ -407,7 +415,8 @@ json cell_json(Store& store, const Params& params, const Table& cells) {
     }
     if (match) ids.push_back(job.index);
   }
-  if (ids.size() > spec.seeds.size()) {
+  const GridSearch* grid = spec.grid();
+  if (ids.size() > (grid ? grid->seeds.size() : 0)) {
     throw ApiError(400, "these values name " + std::to_string(ids.size()) +
                             " jobs, more than one cell's; name every axis.");
   }
@@ -503,7 +512,8 @@ json job_json(Store& store, int64_t id) {
 json strategy_json(Store& store, const Params& params) {
   allow_only(params, {"from", "limit"}, "strategy");
   const Spec& spec = store.spec();
-  if (!spec.adaptive()) {
+  const MethodSearch* search = spec.method_search();
+  if (search == nullptr) {
     throw ApiError(404, "search \"" + spec.name +
                             "\" is a grid search: only a method search has strategy states.");
   }
@@ -518,7 +528,7 @@ json strategy_json(Store& store, const Params& params) {
   }
   ReadSnapshot snapshot(store);  // the count and the rows from the same commits
   json space = json::array();
-  for (const SpaceField& f : spec.space) {
+  for (const SpaceField& f : search->space) {
     space.push_back(
         {{"column", f.axis.column}, {"field", f.axis.field}, {"min", f.min}, {"max", f.max}});
   }
@@ -533,7 +543,7 @@ json strategy_json(Store& store, const Params& params) {
                      {"created_at", r.created_at},
                      {"state", strategy::state_summary(r.state)}});
   }
-  return {{"method", spec.method.value("name", "")},
+  return {{"method", search->method_name()},
           {"space", std::move(space)},
           {"total", strategy_state_count(store)},
           {"from", from},

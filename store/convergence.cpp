@@ -10,7 +10,7 @@ using namespace store_sql;
 
 std::vector<ConvergenceStep> Store::convergence_steps() {
   std::vector<ConvergenceStep> out;
-  if (!spec_.adaptive()) return out;
+  if (!spec_.method_search()) return out;
   // Step k's state was committed when batches 0 … k−1 had completed, so the incumbent's costs
   // at that step are its results from jobs of those batches, in job order.
   Statement steps(db_,

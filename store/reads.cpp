@@ -274,7 +274,7 @@ std::vector<SeriesPoint> Store::series_points() {
 }
 
 std::optional<StepRow> Store::last_step() {
-  if (!spec_.adaptive()) return std::nullopt;
+  if (!spec_.method_search()) return std::nullopt;
   Statement q(db_,
               "SELECT step, first_job, jobs, finished, state_json FROM strategy_states "
               "ORDER BY step DESC LIMIT 1");
@@ -305,7 +305,7 @@ std::vector<std::pair<int64_t, double>> Store::costs(int64_t first_job, int64_t 
 
 std::vector<CandidateSample> Store::candidate_samples() {
   std::vector<CandidateSample> out;
-  if (!spec_.adaptive()) return out;
+  if (!spec_.method_search()) return out;
   const auto fields = spec_.fields();
   std::string cols;
   for (const AxisField* f : fields) cols += "c." + quote_ident(f->column) + ", ";
@@ -326,7 +326,7 @@ std::vector<CandidateSample> Store::candidate_samples() {
 }
 
 std::optional<int64_t> Store::strategy_best() {
-  if (!spec_.adaptive()) return std::nullopt;
+  if (!spec_.method_search()) return std::nullopt;
   Statement q(db_,
               "SELECT best_candidate FROM strategy_states WHERE best_candidate IS NOT NULL "
               "ORDER BY step DESC LIMIT 1");

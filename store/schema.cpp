@@ -1,37 +1,13 @@
 #include "store/schema.h"
 
 #include "store/format.h"
+#include "store/search_kinds.h"
 
 namespace swarmgrid::store_sql {
 namespace {
 
 const char* column_type(FieldKind kind) {
   return kind == FieldKind::real ? "REAL" : "INTEGER";
-}
-
-// A method search's tables: its candidates (one column per space field) and the strategy's
-// state after every completed batch, kept so that a restarted coordinator resumes from it.
-std::string method_tables_sql(const std::string& space_columns) {
-  return R"(CREATE TABLE candidates (
-  id INTEGER PRIMARY KEY,
-  batch INTEGER NOT NULL,
-  generation INTEGER NOT NULL,
-  phase TEXT NOT NULL,
-)" + space_columns +
-         R"(  added_by_run INTEGER NOT NULL REFERENCES provenance(id)
-);
-CREATE TABLE strategy_states (
-  step INTEGER PRIMARY KEY,
-  first_job INTEGER NOT NULL,
-  jobs INTEGER NOT NULL,
-  finished INTEGER NOT NULL,
-  simulations_used INTEGER NOT NULL,
-  best_candidate INTEGER,
-  state_json TEXT NOT NULL,
-  created_at REAL NOT NULL,
-  run_id INTEGER NOT NULL REFERENCES provenance(id)
-);
-)";
 }
 
 // The search, the runs that wrote it, and the start of the jobs table (its axis columns follow).
@@ -128,28 +104,16 @@ constexpr const char* kViewTailSql = R"(j.seed, r.cost, r.d, r.u, r.pc, r.groups
 
 }  // namespace
 
-std::string quote_ident(const std::string& name) {
-  return "\"" + name + "\"";
-}
-
 // The text of every table, index and view of a new store; docs/schema.md describes each column.
 std::string schema_sql(const Spec& spec) {
-  std::string axis_columns, axis_select, space_columns;
+  std::string axis_columns, axis_select;
   for (const AxisField* f : spec.fields()) {
     axis_columns += "  " + quote_ident(f->column) + " " + column_type(f->kind) + " NOT NULL,\n";
     axis_select += "j." + quote_ident(f->column) + ", ";
-    space_columns += "  " + quote_ident(f->column) + " REAL NOT NULL,\n";
   }
-  // A method search's jobs belong to a batch and a candidate.
-  std::string method_tables;
-  if (spec.adaptive()) {
-    axis_columns +=
-        "  batch INTEGER NOT NULL,\n  candidate INTEGER NOT NULL REFERENCES candidates(id),\n";
-    axis_select += "j.batch, j.candidate, ";
-    method_tables = method_tables_sql(space_columns);
-  }
-  return method_tables + kSearchTablesSql + axis_columns + kResultTablesSql + axis_select +
-         kViewTailSql;
+  const KindSchema kind = kind_schema(spec);
+  return kind.tables + kSearchTablesSql + axis_columns + kind.job_columns + kResultTablesSql +
+         axis_select + kind.view_columns + kViewTailSql;
 }
 
 void bind_axis_value(Statement& s, int i, const Value& v, FieldKind kind) {

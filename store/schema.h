@@ -14,9 +14,6 @@
 
 namespace swarmgrid::store_sql {
 
-// A column name in double quotes (axis columns are named after user axes).
-std::string quote_ident(const std::string& name);
-
 // The CREATE statements of a new store for `spec`. Tables:
 //   searches    one row (id = 1): the spec's name and canonical JSON, its job count, the
 //               sim_version, protocol_version and release that created the file, created_at,
@@ -36,7 +33,7 @@ std::string quote_ident(const std::string& name);
 //               and pc_groups_json.
 //   workers     every worker seen: id, host, threads, versions, first_seen, last_seen.
 //   job_results a view joining jobs with their results.
-// A method search (spec.adaptive()) adds batch and candidate columns to jobs and two tables:
+// A method search (store/search_kinds.cpp) adds batch and candidate columns to jobs and two tables:
 //   candidates       one row per candidate: id, batch, generation, phase, its space values.
 //   strategy_states  the strategy after every completed batch: step, its batch's first_job and
 //                    jobs, finished, simulations_used, best_candidate, state_json.

@@ -177,14 +177,14 @@ std::vector<JobSeriesPoint> job_series(Store& store, int64_t id) {
 }
 
 int64_t strategy_state_count(Store& store) {
-  if (!store.spec().adaptive()) return 0;
+  if (!store.spec().method_search()) return 0;
   Statement q(db_of(store), "SELECT COUNT(*) FROM strategy_states");
   return q.step() ? q.col_int(0) : 0;
 }
 
 std::vector<StrategyStateRow> strategy_state_rows(Store& store, int64_t from, int64_t limit) {
   std::vector<StrategyStateRow> out;
-  if (!store.spec().adaptive()) return out;
+  if (!store.spec().method_search()) return out;
   Statement q(db_of(store),
               "SELECT step, first_job, jobs, finished, simulations_used, best_candidate, "
               "created_at, state_json FROM strategy_states WHERE step >= ?1 ORDER BY step "

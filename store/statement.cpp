@@ -4,6 +4,10 @@
 
 namespace swarmgrid::store_sql {
 
+std::string quote_ident(const std::string& name) {
+  return "\"" + name + "\"";
+}
+
 void fail(sqlite3* db, const std::string& what) {
   throw std::runtime_error("SQLite error while " + what + ": " +
                            (db ? sqlite3_errmsg(db) : "out of memory") + ".");

@@ -16,6 +16,9 @@ namespace swarmgrid::store_sql {
 // Runs SQL without results (several statements allowed); throws std::runtime_error naming it.
 void exec(sqlite3* db, const std::string& sql);
 
+// A column name in double quotes (axis columns are named after user axes).
+std::string quote_ident(const std::string& name);
+
 // A prepared statement; reset after each use so it can be cached.
 class Statement {
  public:

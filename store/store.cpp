@@ -20,6 +20,7 @@
 #include "sim/version.h"
 #include "store/prepared.h"
 #include "store/schema.h"
+#include "store/search_kinds.h"
 #include "store/statement.h"
 #include "store/store_file.h"
 
@@ -45,7 +46,9 @@ void migrate_or_refuse(sqlite3* db, const std::string& path, int64_t version) {
 }
 
 void refuse_unstorable_seeds(const Spec& spec) {
-  for (uint64_t seed : spec.seeds) {
+  const GridSearch* grid = spec.grid();  // a method search's seed range was checked at parse
+  if (grid == nullptr) return;
+  for (uint64_t seed : grid->seeds) {
     if (seed > static_cast<uint64_t>(INT64_MAX))
       refuse("seed " + std::to_string(seed) + " is too large for the store (at most 2^63 − 1).");
   }
@@ -170,63 +173,11 @@ struct StoreAccess {
     return parse_spec(j, path + " (stored spec)");
   }
 
-  // A method search's jobs: their values are in the space columns (decimals of
-  // kSpaceDecimals places, so the doubles give the decimals back).
-  static void load_method_jobs(Store& s) {
-    std::string cols;
-    for (const AxisField* f : s.spec_.fields()) cols += ", " + quote_ident(f->column);
-    s.jobs_.clear();
-    s.keys_.clear();
-    Statement q(s.db_, "SELECT id, key, seed, candidate" + cols + " FROM jobs ORDER BY id");
-    while (q.step()) {
-      Job job;
-      job.index = q.col_int(0);
-      job.seed = static_cast<uint64_t>(q.col_int(2));
-      const int64_t candidate = q.col_int(3);
-      for (size_t i = 0; i < s.spec_.fields().size(); ++i) {
-        job.values.push_back(
-            Value::of(Decimal::from_double(q.col_double(static_cast<int>(i) + 4))));
-      }
-      const std::string key = q.col_text(1);
-      if (job.index != static_cast<int64_t>(s.jobs_.size()) ||
-          key != method_job_key(s.spec_, candidate, job)) {
-        throw std::runtime_error(s.path_ + ": job " + std::to_string(job.index) + " (" + key +
-                                 ") does not match its stored values.");
-      }
-      s.keys_.emplace_back(key, job.index);
-      s.jobs_.push_back(std::move(job));
-    }
-    std::sort(s.keys_.begin(), s.keys_.end());
-  }
-
-  // jobs_ from the jobs table, matched to `spec`'s enumeration through the job keys.
+  // jobs_ from the jobs table, each checked against the spec (store/search_kinds.h).
   static void load_jobs(Store& s) {
-    if (s.spec_.adaptive()) {
-      load_method_jobs(s);
-      return;
-    }
-    std::unordered_map<std::string, Job> by_key;
-    for (Job& job : enumerate_jobs(s.spec_)) {
-      std::string key = job_key(s.spec_, job);
-      by_key.emplace(std::move(key), std::move(job));
-    }
-    s.jobs_.clear();
-    s.keys_.clear();
-    Statement q(s.db_, "SELECT id, key FROM jobs ORDER BY id");
-    while (q.step()) {
-      const int64_t id = q.col_int(0);
-      const std::string key = q.col_text(1);
-      auto it = by_key.find(key);
-      if (id != static_cast<int64_t>(s.jobs_.size()) || it == by_key.end()) {
-        throw std::runtime_error(s.path_ + ": job " + std::to_string(id) + " (" + key +
-                                 ") does not match the stored spec.");
-      }
-      Job job = it->second;
-      job.index = id;
-      s.jobs_.push_back(std::move(job));
-      s.keys_.emplace_back(key, id);
-    }
-    std::sort(s.keys_.begin(), s.keys_.end());
+    LoadedJobs loaded = store_sql::load_jobs(s.db_, s.path_, s.spec_);
+    s.jobs_ = std::move(loaded.jobs);
+    s.keys_ = std::move(loaded.keys);
   }
 
   static int64_t insert_provenance(sqlite3* db, const Provenance& p, const char* event,
@@ -499,8 +450,8 @@ void Store::close_run() {
   Statement end(db_, "UPDATE provenance SET ended_at = ?1 WHERE id = ?2");
   end.bind(1, now).bind(2, run_id_).run();
   // A method search has finished when its strategy has, not merely between two batches.
-  const std::string unfinished =
-      spec_.adaptive() ? " OR NOT EXISTS (SELECT 1 FROM strategy_states WHERE finished = 1)" : "";
+  const std::string kind_unfinished = kind_unfinished_sql(spec_);
+  const std::string unfinished = kind_unfinished.empty() ? "" : " OR " + kind_unfinished;
   Statement fin(db_,
                 "UPDATE searches SET updated_at = ?1, finished_at = CASE WHEN EXISTS (SELECT 1 "
                 "FROM jobs WHERE state IN ('pending', 'leased'))" +

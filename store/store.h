@@ -370,8 +370,4 @@ class Store {
   std::string endpoint_column(const std::string& table_alias) const;
 };
 
-// The job key of a method search: "candidate=C;" and the job_key of its values and seed (two
-// candidates may coincide, e.g. both projected onto the same corner of the box).
-std::string method_job_key(const Spec& spec, int64_t candidate, const Job& job);
-
 }  // namespace swarmgrid

@@ -27,7 +27,7 @@ json groups_json(const sim::Snapshot& s) {
 // a batch behind (the transaction would roll it back anyway; this keeps the message clear).
 // `known_jobs` is how many jobs the store holds before the batch's steps add theirs.
 void check_batch(const Batch& batch, const Spec& spec, int64_t known_jobs) {
-  if (!batch.steps.empty() && !spec.adaptive()) {
+  if (!batch.steps.empty() && !spec.method_search()) {
     throw std::logic_error("strategy steps committed to a grid search");
   }
   int64_t njobs = known_jobs;
@@ -156,10 +156,6 @@ BatchReport Store::commit(const Batch& batch) {
     std::sort(keys_.begin(), keys_.end());
   }
   return report;
-}
-
-std::string method_job_key(const Spec& spec, int64_t candidate, const Job& job) {
-  return "candidate=" + std::to_string(candidate) + ";" + job_key(spec, job);
 }
 
 void Store::write_steps(const std::vector<StrategyStep>& steps, double now,

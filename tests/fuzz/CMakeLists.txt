@@ -36,6 +36,7 @@ add_library(fuzz_under_test STATIC
   ${SWARMGRID_ROOT}/search/presets.cpp
   ${SWARMGRID_ROOT}/search/scenario_json.cpp
   ${SWARMGRID_ROOT}/search/spec.cpp
+  ${SWARMGRID_ROOT}/search/grid_spec.cpp
   ${SWARMGRID_ROOT}/search/spec_parse.cpp
   ${SWARMGRID_ROOT}/search/spec_reader.cpp
   ${SWARMGRID_ROOT}/search/spec_writer.cpp

@@ -33,29 +33,30 @@ std::string refusal(const json& j) {
 
 TEST(MethodSpec, ParsesSpaceMethodAndSeedRange) {
   const Spec s = parse_spec(method_json());
-  ASSERT_TRUE(s.adaptive());
-  ASSERT_EQ(s.space.size(), 3u);
-  EXPECT_EQ(s.space[2].axis.field, "controller.vl2");
-  EXPECT_EQ(s.space[2].axis.column, "vl2");
-  EXPECT_EQ(s.space[2].min, -0.5);
-  EXPECT_EQ(s.space[2].max, 1.0);
-  EXPECT_EQ(s.seed_first, 1000001u);
-  EXPECT_EQ(s.seed_count, 999999u);
-  EXPECT_TRUE(s.seeds.empty());
+  EXPECT_EQ(s.grid(), nullptr);
+  ASSERT_NE(s.method_search(), nullptr);
+  const MethodSearch& m = *s.method_search();
+  ASSERT_EQ(m.space.size(), 3u);
+  EXPECT_EQ(m.space[2].axis.field, "controller.vl2");
+  EXPECT_EQ(m.space[2].axis.column, "vl2");
+  EXPECT_EQ(m.space[2].min, -0.5);
+  EXPECT_EQ(m.space[2].max, 1.0);
+  EXPECT_EQ(m.seed_first, 1000001u);
+  EXPECT_EQ(m.seed_count, 999999u);
   EXPECT_EQ(s.cells(), 0);
   EXPECT_EQ(s.jobs(), 0);
   EXPECT_TRUE(enumerate_jobs(s).empty());
   ASSERT_EQ(s.fields().size(), 3u);
   EXPECT_EQ(s.fields()[0]->column, "vl0");
-  const strategy::Box box = search_box(s);
+  const strategy::Box box = search_box(m);
   EXPECT_EQ(box.lo, (std::vector<double>{-1, -1, -0.5}));
   EXPECT_EQ(box.decimals, kSpaceDecimals);
   // A count N means seeds 1..N, as for a grid.
   json j = method_json();
   j["seeds"] = 800;
   const Spec counted = parse_spec(j);
-  EXPECT_EQ(counted.seed_first, 1u);
-  EXPECT_EQ(counted.seed_count, 800u);
+  EXPECT_EQ(counted.method_search()->seed_first, 1u);
+  EXPECT_EQ(counted.method_search()->seed_count, 800u);
 }
 
 TEST(MethodSpec, CanonicalJsonParsesBackToTheSameSpec) {

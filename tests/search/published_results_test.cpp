@@ -79,9 +79,9 @@ Sample read_sample(const std::filesystem::path& path) {
     job.groups = json::parse(text[0][2]);
     const std::string where = " WHERE job_id = " + std::to_string(job.id);
     job.seed = std::stoull(text[0][3]);
-    if (sample.spec.adaptive()) {
+    if (sample.spec.method_search() != nullptr) {
       std::string columns;
-      for (const SpaceField& f : sample.spec.space) {
+      for (const SpaceField& f : sample.spec.method_search()->space) {
         columns += (columns.empty() ? "\"" : ", \"") + f.axis.column + "\"";
       }
       job.coordinates = db.reals("SELECT " + columns + " FROM jobs WHERE id = " + text[0][0])[0];
@@ -103,7 +103,7 @@ Sample read_sample(const std::filesystem::path& path) {
 // the stored spec has this key.
 std::optional<Job> stored_job(const Sample& sample, const std::map<std::string, Job>& by_key,
                               const StoredJob& s) {
-  if (sample.spec.adaptive()) {
+  if (sample.spec.method_search() != nullptr) {
     Job job{s.id, {}, s.seed};
     for (double x : s.coordinates) job.values.push_back(Value::of(Decimal::from_double(x)));
     return job;

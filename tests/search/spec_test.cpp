@@ -33,16 +33,18 @@ json tiny() {
 
 TEST(Spec, ParsesAxesSeedsAndColumns) {
   const Spec s = parse_spec(tiny());
+  ASSERT_NE(s.grid(), nullptr);
+  EXPECT_EQ(s.method_search(), nullptr);
   EXPECT_EQ(s.name, "t");
   EXPECT_EQ(s.base.groups, 2);
-  ASSERT_EQ(s.axes.size(), 2u);
-  EXPECT_EQ(s.axes[0].fields[0].column, "vl2");
-  EXPECT_EQ(s.axes[1].fields[0].column, "vr2");
-  EXPECT_EQ(s.axes[1].fields[0].kind, FieldKind::real);
-  ASSERT_EQ(s.axes[1].size(), 3u);
-  EXPECT_EQ(s.axes[1].fields[0].values[0].str(), "-1");
-  EXPECT_EQ(s.axes[1].fields[0].values[1].str(), "0");
-  EXPECT_EQ(s.seeds, (std::vector<uint64_t>{1, 2}));
+  ASSERT_EQ(s.grid()->axes.size(), 2u);
+  EXPECT_EQ(s.grid()->axes[0].fields[0].column, "vl2");
+  EXPECT_EQ(s.grid()->axes[1].fields[0].column, "vr2");
+  EXPECT_EQ(s.grid()->axes[1].fields[0].kind, FieldKind::real);
+  ASSERT_EQ(s.grid()->axes[1].size(), 3u);
+  EXPECT_EQ(s.grid()->axes[1].fields[0].values[0].str(), "-1");
+  EXPECT_EQ(s.grid()->axes[1].fields[0].values[1].str(), "0");
+  EXPECT_EQ(s.grid()->seeds, (std::vector<uint64_t>{1, 2}));
   EXPECT_EQ(s.cells(), 6);
   EXPECT_EQ(s.jobs(), 12);
   EXPECT_EQ(s.find_field("controller.vr2"), s.find_field("vr2"));
@@ -53,7 +55,7 @@ TEST(Spec, ExplicitSeedListAndSeries) {
   j["seeds"] = {7, 3, 11};
   j["series_every"] = 2.5;
   const Spec s = parse_spec(j);
-  EXPECT_EQ(s.seeds, (std::vector<uint64_t>{7, 3, 11}));
+  EXPECT_EQ(s.grid()->seeds, (std::vector<uint64_t>{7, 3, 11}));
   EXPECT_EQ(s.series_every, 2.5);
   EXPECT_EQ(spec_to_json(s)["seeds"], json({7, 3, 11}));
 }
@@ -164,9 +166,9 @@ TEST(Spec, AmbiguousColumnsFallBackToTheFullPath) {
                               {"field": "controller.vl2", "values": [0.2]},
                               {"field": "groups", "values": [2, 3]}])");
   const Spec s = parse_spec(j);
-  EXPECT_EQ(s.axes[0].fields[0].column, "vl0");
-  EXPECT_EQ(s.axes[2].fields[0].column, "groups");
-  EXPECT_EQ(s.axes[2].fields[0].kind, FieldKind::integer);
+  EXPECT_EQ(s.grid()->axes[0].fields[0].column, "vl0");
+  EXPECT_EQ(s.grid()->axes[2].fields[0].column, "groups");
+  EXPECT_EQ(s.grid()->axes[2].fields[0].kind, FieldKind::integer);
 }
 
 TEST(Spec, JobEnumerationOrderAndKeys) {
@@ -209,8 +211,8 @@ TEST(Spec, SmallArenaWithoutBollardsIsAcceptedBesideOtherAxes) {
 
 TEST(Spec, ZippedAxesAdvanceTogether) {
   const Spec s = load_preset("test-zip");
-  ASSERT_EQ(s.axes.size(), 2u);
-  EXPECT_TRUE(s.axes[0].zipped());
+  ASSERT_EQ(s.grid()->axes.size(), 2u);
+  EXPECT_TRUE(s.grid()->axes[0].zipped());
   EXPECT_EQ(s.cells(), 6);  // 3 zipped pairs × bollards off/on
   EXPECT_EQ(s.jobs(), 12);
   std::set<std::pair<int, double>> pairs;
@@ -225,10 +227,10 @@ TEST(Spec, PresetsHaveThePaperCounts) {
   const Spec grid = load_preset("paper-grid");
   EXPECT_EQ(grid.jobs(), 13230);
   EXPECT_EQ(grid.cells(), 441);
-  EXPECT_EQ(grid.seeds.size(), 30u);
-  ASSERT_EQ(grid.axes[0].fields[0].values.size(), 21u);
-  EXPECT_EQ(grid.axes[0].fields[0].values[1].str(), "-0.9");
-  EXPECT_EQ(grid.axes[0].fields[0].values[20].str(), "1");
+  EXPECT_EQ(grid.grid()->seeds.size(), 30u);
+  ASSERT_EQ(grid.grid()->axes[0].fields[0].values.size(), 21u);
+  EXPECT_EQ(grid.grid()->axes[0].fields[0].values[1].str(), "-0.9");
+  EXPECT_EQ(grid.grid()->axes[0].fields[0].values[20].str(), "1");
   EXPECT_EQ(grid.base.controller.vl0, -0.7);
   EXPECT_EQ(grid.base.controller.vr0, -1.0);
   EXPECT_EQ(grid.base.controller.vl1, 1.0);

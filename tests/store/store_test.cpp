@@ -125,7 +125,7 @@ TEST(Store, MoreSeedsExtendWithOnlyTheNewJobs) {
   }
   // The stored spec is the extended one: reopening with it resumes.
   store = Store::open_existing(path, false);
-  EXPECT_EQ(store.spec().seeds.size(), 3u);
+  EXPECT_EQ(store.spec().grid()->seeds.size(), 3u);
   EXPECT_EQ(store.jobs().size(), 12u);
 }
 
