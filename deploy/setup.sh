@@ -13,6 +13,7 @@ packages=(
   ffmpeg
   libcpp-httplib-dev            # swarmgrid serve's HTTP server
   chromium chromium-driver      # the dashboard's browser test (headless, driven by chromedriver)
+  slurm-wlm munge               # deploy/slurm's tests start a real single-node Slurm cluster
 )
 
 missing=()
