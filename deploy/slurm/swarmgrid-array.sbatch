@@ -27,6 +27,17 @@ SWARMGRID_DIR=${SWARMGRID_DIR:-$PWD/swarmgrid-array}
 SWARMGRID=${SWARMGRID:-swarmgrid}
 # ------------------------------------------------------------------------------------------
 set -euo pipefail
+# Near the time limit (USR1) or on scancel/preemption (TERM): stop the search cleanly (exit
+# 130, resumable) and requeue the task for USR1. Trapped before anything else: an untrapped
+# USR1 would end the shell, and with it the requeue. TERM, not INT: a background command of a
+# script starts with SIGINT ignored, so an INT before `swarmgrid run` sets its handler is lost.
+requeue=0 stopping=0 run=
+stop_run() {
+  stopping=1
+  [ -z "$run" ] || kill -TERM "$run" 2>/dev/null || true
+}
+trap 'requeue=1; stop_run' USR1
+trap 'stop_run' TERM
 task=${SLURM_ARRAY_TASK_ID:?submit with sbatch --array}
 spec=$SWARMGRID_SPECS/$task.json
 [ -f "$spec" ] || { echo "swarmgrid-array: no spec $spec for task $task" >&2; exit 2; }
@@ -36,16 +47,16 @@ echo "swarmgrid-array: task $task (restart ${SLURM_RESTART_COUNT:-0}) on $(hostn
 
 "$SWARMGRID" run --spec "$spec" --db "$db" --threads "$SLURM_CPUS_PER_TASK" --progress lines &
 run=$!
-requeue=0
-trap 'requeue=1; kill -INT $run 2>/dev/null || true' USR1
-trap 'kill -INT $run 2>/dev/null || true' TERM
+[ "$stopping" -eq 0 ] || stop_run   # a signal came before the search started
 status=0
 while true; do
   wait "$run" && status=0 || status=$?
   kill -0 "$run" 2>/dev/null || break
 done
 echo "swarmgrid-array: task $task exited with status $status"
-if [ "$requeue" -eq 1 ]; then
+# Requeued unless there is nothing to resume: done (0), bad input (2), failed jobs (4).
+if [ "$requeue" -eq 1 ] && [ "$status" -ne 0 ] && [ "$status" -ne 2 ] && [ "$status" -ne 4 ]; then
+  echo "swarmgrid-array: time limit near, requeueing task $task to resume"
   scontrol requeue "${SLURM_ARRAY_JOB_ID}_${task}"
 fi
 exit "$status"

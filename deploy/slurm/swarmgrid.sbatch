@@ -33,6 +33,7 @@ SWARMGRID_DB_MODE=${SWARMGRID_DB_MODE:-shared}
 SWARMGRID_LOCAL_DIR=${SWARMGRID_LOCAL_DIR:-${TMPDIR:-/tmp}}
 SWARMGRID_SYNC_MINUTES=${SWARMGRID_SYNC_MINUTES:-10}
 SWARMGRID_PORT=${SWARMGRID_PORT:-5555}
+SWARMGRID_WORKER_RESTARTS=${SWARMGRID_WORKER_RESTARTS:-5}   # see run_workers below
 SWARMGRID=${SWARMGRID:-swarmgrid}   # or the full path of a build: $HOME/swarmgrid/build/swarmgrid
 # ------------------------------------------------------------------------------------------
 #
@@ -45,6 +46,17 @@ SWARMGRID=${SWARMGRID:-swarmgrid}   # or the full path of a build: $HOME/swarmgr
 # a login node only reads; run it where the coordinator runs if the file system is flaky, or
 # read the copy made in local mode.
 set -euo pipefail
+
+# Near the time limit (USR1) or on scancel/preemption (TERM): stop the coordinator cleanly
+# (exit 130, resumable), copy the database back, and requeue ourselves for USR1. Trapped
+# before anything else: an untrapped USR1 would end the shell, and with it the requeue.
+requeue=0 stopping=0 coordinator=
+stop_coordinator() {
+  stopping=1
+  [ -z "$coordinator" ] || kill -TERM "$coordinator" 2>/dev/null || true
+}
+trap 'requeue=1; stop_coordinator' USR1
+trap 'stop_coordinator' TERM
 
 head_node=$(scontrol show hostnames "$SLURM_JOB_NODELIST" | head -n1)
 endpoint="tcp://$head_node:$SWARMGRID_PORT"
@@ -80,18 +92,44 @@ search=(--spec "$SWARMGRID_SPEC")
 "$SWARMGRID" coordinator "${search[@]}" --db "$work_db" --bind "tcp://0.0.0.0:$SWARMGRID_PORT" \
   --curve-secret "$keys/coordinator.key_secret" --allow "$keys/allow" --progress lines &
 coordinator=$!
+[ "$stopping" -eq 0 ] || stop_coordinator   # a signal came before the coordinator started
 
 # One worker per node, every core of the task. --patience covers the coordinator's start-up.
-srun --ntasks-per-node=1 --cpus-per-task="$SLURM_CPUS_PER_TASK" --kill-on-bad-exit=0 \
-  "$SWARMGRID" worker --connect "$endpoint" --threads "$SLURM_CPUS_PER_TASK" --patience 10m \
-  --curve-secret "$keys/worker.key_secret" --coordinator-key "$keys/coordinator.key" &
+# The worker step is started again when it ends while the coordinator still runs (`scancel` of
+# the step, a worker that crashed): without workers the coordinator would wait, idle, until the
+# time limit. After SWARMGRID_WORKER_RESTARTS such restarts the coordinator is stopped (the
+# search resumes when the job is submitted again). TERM is passed on to the running step.
+run_workers() {
+  local restarts=0 step= step_status=0 leaving=0
+  trap 'leaving=1; [ -z "$step" ] || kill -TERM "$step" 2>/dev/null || true' TERM
+  while true; do
+    srun --ntasks-per-node=1 --cpus-per-task="$SLURM_CPUS_PER_TASK" --kill-on-bad-exit=0 \
+      "$SWARMGRID" worker --connect "$endpoint" --threads "$SLURM_CPUS_PER_TASK" --patience 10m \
+      --curve-secret "$keys/worker.key_secret" --coordinator-key "$keys/coordinator.key" &
+    step=$!
+    while true; do   # `wait` returns early when a trapped signal arrives: wait again.
+      wait "$step" && step_status=0 || step_status=$?
+      kill -0 "$step" 2>/dev/null || break
+    done
+    step=
+    # A finished search: the workers leave first, and the coordinator exits right after.
+    for _ in $(seq 50); do
+      [ "$leaving" -eq 0 ] && kill -0 "$coordinator" 2>/dev/null || return 0
+      sleep 0.1
+    done
+    restarts=$((restarts + 1))
+    if [ "$restarts" -gt "$SWARMGRID_WORKER_RESTARTS" ]; then
+      echo "swarmgrid: the worker step ended $restarts times while the coordinator ran;" \
+           "stopping the coordinator (submit the job again to resume)"
+      kill -TERM "$coordinator" 2>/dev/null || true
+      return 1
+    fi
+    echo "swarmgrid: the worker step ended (status $step_status) while the coordinator runs;" \
+         "starting it again (restart $restarts of $SWARMGRID_WORKER_RESTARTS)"
+  done
+}
+run_workers &
 workers=$!
-
-# Near the time limit (USR1) or on scancel/preemption (TERM): stop the coordinator cleanly
-# (exit 130, resumable), copy the database back, and requeue ourselves for USR1.
-requeue=0
-trap 'requeue=1; kill -TERM $coordinator 2>/dev/null || true' USR1
-trap 'kill -TERM $coordinator 2>/dev/null || true' TERM
 
 if [ "$SWARMGRID_DB_MODE" = local ]; then
   ( while sleep "$((SWARMGRID_SYNC_MINUTES * 60))"; do sync_back || true; done ) &
@@ -104,7 +142,11 @@ while true; do   # `wait` returns early when a trapped signal arrives: wait agai
   kill -0 "$coordinator" 2>/dev/null || break
 done
 [ -n "${syncer:-}" ] && kill "$syncer" 2>/dev/null || true
-sync_back
+if sync_back; then   # the copy on node-local disk is no longer needed
+  [ "$SWARMGRID_DB_MODE" != local ] || rm -f "$work_db" "$work_db-wal" "$work_db-shm"
+else
+  echo "swarmgrid: could not copy $work_db back to $db; it stays on $(hostname)" >&2
+fi
 echo "swarmgrid: coordinator exited with status $status"
 
 # Done (0) or failed jobs (4): the workers see the search end and exit; give them a minute.
@@ -114,7 +156,8 @@ for _ in $(seq 60); do kill -0 "$workers" 2>/dev/null || break; sleep 1; done
 kill -TERM "$workers" 2>/dev/null || true
 wait "$workers" 2>/dev/null || true
 
-if [ "$requeue" -eq 1 ]; then
+# Requeued unless there is nothing to resume: done (0), bad input (2), failed jobs (4).
+if [ "$requeue" -eq 1 ] && [ "$status" -ne 0 ] && [ "$status" -ne 2 ] && [ "$status" -ne 4 ]; then
   echo "swarmgrid: time limit near, requeueing job $SLURM_JOB_ID to resume"
   scontrol requeue "$SLURM_JOB_ID"
 fi

@@ -14,16 +14,23 @@ add_test(NAME deploy_systemd
                  $<TARGET_FILE:swarmgrid>)
 set_tests_properties(deploy_systemd PROPERTIES LABELS deploy TIMEOUT 60)
 
-# bash -n and the flags of the Slurm scripts against the CLI.
+# The Slurm scripts without Slurm: bash -n, their #SBATCH resume options, and every swarmgrid
+# flag they pass against the CLI's --help.
 add_test(NAME deploy_slurm
          COMMAND ${SWARMGRID_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh ${CMAKE_SOURCE_DIR}
                  $<TARGET_FILE:swarmgrid>)
 set_tests_properties(deploy_slurm PROPERTIES LABELS deploy TIMEOUT 60)
-# swarmgrid.sbatch for real (fake srun/scontrol, CURVE keys made by `swarmgrid keygen`).
-add_test(NAME deploy_slurm_curve
-         COMMAND ${SWARMGRID_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh ${CMAKE_SOURCE_DIR}
-                 $<TARGET_FILE:swarmgrid> curve)
-set_tests_properties(deploy_slurm_curve PROPERTIES LABELS deploy TIMEOUT 150)
+# The Slurm scripts on a real single-node Slurm cluster the test starts (munged, slurmctld,
+# slurmd; slurm_cluster.sh): batch = both scripts undisturbed, faults = scancel of the worker
+# step and of the job then resubmission, timelimit = the USR1 warning, requeue and resume.
+# Needs root and Debian's slurm-wlm (deploy/setup.sh); skips without them, fails under CI=true.
+foreach(part batch faults timelimit)
+  add_test(NAME deploy_slurm_${part}
+           COMMAND ${SWARMGRID_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster_test.sh
+                   ${CMAKE_SOURCE_DIR} $<TARGET_FILE:swarmgrid> ${part})
+  set_tests_properties(deploy_slurm_${part} PROPERTIES LABELS deploy TIMEOUT 1200
+                       SKIP_RETURN_CODE 77)
+endforeach()
 
 # Kubernetes manifests: names, labels, selectors, ports, mounts, secrets and CLI flags agree.
 if(SWARMGRID_PYTHON3)
