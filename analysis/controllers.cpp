@@ -57,14 +57,15 @@ std::vector<ControllerRuns> controller_runs(const Spec& spec, const std::vector<
   }
   std::vector<ControllerRuns> out;
   for (const Job& job : jobs) {
-    const auto r = result_of.find(job.index);
-    if (r == result_of.end()) continue;
     const sim::Controller controller = job_scenario(spec, job).controller;
     const std::string configuration = configuration_text(spec, job);
     auto slot = std::find_if(out.begin(), out.end(), [&](const ControllerRuns& c) {
       return c.controller == controller && c.configuration == configuration;
     });
-    if (slot == out.end()) slot = out.insert(out.end(), {controller, configuration, {}});
+    if (slot == out.end()) slot = out.insert(out.end(), {controller, configuration, {}, 0});
+    ++slot->jobs;
+    const auto r = result_of.find(job.index);
+    if (r == result_of.end()) continue;
     PairedRun run{job.seed, r->second->cost, r->second->pc, r->second->u, std::nullopt};
     if (const auto p = pc_1800_of.find(job.index); p != pc_1800_of.end()) run.pc_1800 = p->second;
     slot->runs.push_back(run);
@@ -127,7 +128,8 @@ PairedComparison compare_costs(const ControllerRuns& x, const ControllerRuns& re
 }
 
 bool is_better(const PairedComparison& c) {
-  return c.n > 0 && c.x_cost.mean < c.ref_cost.mean && c.wilcoxon.p_value < kBetterAlpha;
+  return c.n > 0 && c.x_cost.mean < c.ref_cost.mean && c.wilcoxon.w_minus > c.wilcoxon.w_plus &&
+         c.wilcoxon.p_value < kBetterAlpha;
 }
 
 bool symmetric_within_noise(const PairedComparison& c) {

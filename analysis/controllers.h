@@ -18,7 +18,8 @@
 namespace swarmgrid {
 
 // The rules' numbers: a 95 % percentile bootstrap of 10,000 paired resamples from a generator
-// seeded with 20261215; "better" needs a two-sided Wilcoxon p below 0.01; a controller keeps
+// seeded with 20261215; "better" needs a two-sided Wilcoxon p below 0.01 in the direction of
+// the lower mean; a controller keeps
 // the paper's clustering when its pc at 1800 s is at most max(1 point, 2 standard errors of
 // the difference) below the reference's.
 inline constexpr int kBootstrapResamples = 10000;
@@ -39,14 +40,17 @@ struct ControllerRuns {
   sim::Controller controller;
   std::string configuration;  // the other swept fields, "groups=3, bollards=true"; "" if none
   std::vector<PairedRun> runs;
+  int64_t jobs = 0;  // the spec's jobs of this controller here, with or without a result
+  bool complete() const { return static_cast<int64_t>(runs.size()) == jobs; }
 };
 
 // A grid (no method) with a zipped axis that holds controller.vl2 and controller.vr2: the
 // controllers are listed, not crossed (a controller grid sweeps them on separate axes).
 bool is_controller_comparison(const Spec& spec);
 
-// Every (configuration, controller) with at least one result; configurations and controllers
-// in job order. `results` and `series` in any order.
+// Every (configuration, controller) of the spec's jobs, with the runs that have a result (none
+// yet, perhaps); configurations and controllers in job order. `results` and `series` in any
+// order.
 std::vector<ControllerRuns> controller_runs(const Spec& spec, const std::vector<Job>& jobs,
                                             const std::vector<ResultMetrics>& results,
                                             const std::vector<SeriesPoint>& series);
@@ -73,7 +77,9 @@ struct PairedComparison {
 };
 PairedComparison compare_costs(const ControllerRuns& x, const ControllerRuns& ref);
 
-// "Better": lower mean cost and Wilcoxon p < kBetterAlpha.
+// "Better": a lower mean cost, and the signed ranks point the same way (more rank on the seeds
+// where x costs less, W- > W+) with a two-sided Wilcoxon p < kBetterAlpha. A mean pulled down
+// by a few cheap seeds while x costs more on most seeds is not better, however small the p.
 bool is_better(const PairedComparison& x_vs_ref);
 // The interval of mean(mirror) / mean(x) contains 1.
 bool symmetric_within_noise(const PairedComparison& mirror_vs_x);

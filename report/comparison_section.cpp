@@ -74,7 +74,9 @@ std::vector<Row> table_rows(const ComparisonFindings& f) {
             mean_sem(pc_1800_of(r)),
             std::nullopt};
     const ControllerRuns* paper = find_runs(f.runs, r.configuration, kPaperController);
-    if (paper != nullptr && paper != &r) row.vs_paper = compare_costs(r, *paper);
+    if (paper != nullptr && paper != &r && !r.runs.empty() && !paper->runs.empty()) {
+      row.vs_paper = compare_costs(r, *paper);
+    }
     rows.push_back(row);
   }
   return rows;
@@ -147,8 +149,23 @@ void controllers_table(std::ostream& md, const ComparisonFindings& f,
      << controller_text(kPaperController) << " in the same configuration.\n\n";
 }
 
+// Why a verdict on `runs` about the answer of `b` cannot be given yet: its search has not
+// finished, or a controller lacks runs. Empty when nothing is missing.
+std::string missing_text(const ComparisonFindings::Best& b,
+                         const std::vector<std::pair<std::string, const ControllerRuns*>>& runs) {
+  std::string text = b.finished ? "" : "the search " + b.method + " has not finished";
+  for (const auto& [name, r] : runs) {
+    if (r->complete()) continue;
+    text += (text.empty() ? "" : "; ") + name +
+            (r->configuration.empty() ? "" : " in " + r->configuration) + " has " +
+            std::to_string(r->runs.size()) + " of " + std::to_string(r->jobs) + " runs";
+  }
+  return text;
+}
+
 // One configuration: is each method's answer better than P, does its mirror score alike, and
-// does each method beat random's answer.
+// does each method beat random's answer. A verdict needs every run of the controllers it
+// compares and finished searches; otherwise it says "incomplete" and what is missing.
 void confirmation_verdicts(std::ostream& md, const ComparisonFindings& f,
                            const std::string& config) {
   const ControllerRuns* paper = find_runs(f.runs, config, kPaperController);
@@ -165,24 +182,37 @@ void confirmation_verdicts(std::ostream& md, const ComparisonFindings& f,
     }
     if (paper != nullptr) {
       const PairedComparison c = compare_costs(*x, *paper);
+      const std::string missing = missing_text(b, {{b.label, x}, {"P", paper}});
       md << "- " << b.label << " against P: "
-         << (is_better(c) ? "**a better controller than the paper's**"
-                          : "**not shown better than the paper's**")
+         << (!missing.empty() ? "**incomplete**: " + missing + ";"
+             : is_better(c)   ? "**a better controller than the paper's**"
+                              : "**not shown better than the paper's**")
          << " (mean cost ratio " << ratio_text(c) << ", Wilcoxon p = " << p_text(c.wilcoxon.p_value)
-         << ", n = " << c.n << "; better means a lower mean with p < " << kBetterAlpha << ").\n";
+         << ", n = " << c.n << "; better means a lower mean with p < " << kBetterAlpha
+         << ", the signed ranks pointing the same way).\n";
     }
     if (const ControllerRuns* m = find_runs(f.runs, config, mirrored(b.controller))) {
       const PairedComparison c = compare_costs(*m, *x);
+      const std::string missing = missing_text(b, {{"the mirror", m}, {b.label, x}});
       md << "- Mirror of " << b.label << ": "
-         << (symmetric_within_noise(c) ? "symmetric within noise" : "**asymmetric**")
+         << (!missing.empty()            ? "**incomplete**: " + missing + ";"
+             : symmetric_within_noise(c) ? "symmetric within noise"
+                                         : "**asymmetric**")
          << " (mean(mirror) / mean = " << ratio_text(c) << ").\n";
     }
     if (random != nullptr && &b != random) {
       if (const ControllerRuns* r = find_runs(f.runs, config, random->controller)) {
         const PairedComparison c = compare_costs(*x, *r);
+        std::string missing = missing_text(b, {{b.label, x}, {random->label, r}});
+        if (!random->finished) {
+          missing += (missing.empty() ? "" : "; ") + missing_text(*random, {});
+        }
         md << "- " << b.label << " against " << random->label << ": "
-           << (is_better(c) ? "beats random" : "does not beat random") << " (ratio "
-           << ratio_text(c) << ", Wilcoxon p = " << p_text(c.wilcoxon.p_value) << ").\n";
+           << (!missing.empty() ? "**incomplete**: " + missing + ";"
+               : is_better(c)   ? "beats random"
+                                : "does not beat random")
+           << " (ratio " << ratio_text(c) << ", Wilcoxon p = " << p_text(c.wilcoxon.p_value)
+           << ").\n";
       }
     }
   }
@@ -199,11 +229,13 @@ void generalisation_verdicts(std::ostream& md, const ComparisonFindings& f,
   for (const ComparisonFindings::Best& b : f.bests) {
     int present = 0, checked = 0;
     std::vector<std::string> failed;
+    std::vector<std::pair<std::string, const ControllerRuns*>> compared;
     for (const std::string& config : configs) {
       const ControllerRuns* x = find_runs(f.runs, config, b.controller);
       const ControllerRuns* paper = find_runs(f.runs, config, kPaperController);
       if (x != nullptr) ++present;
       if (x == nullptr || paper == nullptr) continue;
+      compared.insert(compared.end(), {{b.label, x}, {"P", paper}});
       const std::optional<PcCheck> check = pc_1800_check(*x, *paper);
       if (!check) continue;
       ++checked;
@@ -214,8 +246,23 @@ void generalisation_verdicts(std::ostream& md, const ComparisonFindings& f,
       }
     }
     md << "- " << b.label << ": ";
+    std::string missing = missing_text(b, compared);
+    if (present > 0 && static_cast<size_t>(checked) < configs.size()) {
+      missing += (missing.empty() ? "" : "; ") + std::to_string(configs.size() - checked) + " of " +
+                 std::to_string(configs.size()) +
+                 " configurations lack it or P with a row at 1800 s";
+    }
     if (present == 0) {
       md << "not in this database.\n";
+    } else if (!missing.empty()) {
+      md << "**incomplete**: " << missing << " (the rule needs every configuration);";
+      if (failed.empty()) {
+        md << " none of the " << checked << " checked fails.\n";
+      } else {
+        md << " fails in " << failed.size() << " of " << checked << ": ";
+        for (size_t i = 0; i < failed.size(); ++i) md << (i ? "; " : "") << failed[i];
+        md << ".\n";
+      }
     } else if (checked == 0) {
       md << "no configuration holds both it and P with a row at 1800 s.\n";
     } else if (failed.empty()) {

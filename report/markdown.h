@@ -62,6 +62,7 @@ struct ComparisonFindings {
   struct Best {
     std::string label, method;
     sim::Controller controller;
+    bool finished = true;  // the search's last strategy state is finished: its answer is final
   };
   std::vector<Best> bests;
 };

@@ -166,10 +166,14 @@ void name_controllers(Inputs& in, ComparisonFindings& c) {
   for (Store& method : in.methods) {
     const std::optional<sim::Controller> best = method_best_controller(method);
     if (!best) continue;
-    const std::string label = "best of " + method.spec().name;
+    // An unfinished search has an incumbent, not an answer: its label says so, and every
+    // verdict about it is "incomplete".
+    const std::optional<StepRow> last = method.last_step();
+    const bool finished = last && last->finished;
+    const std::string label = (finished ? "best of " : "best so far of ") + method.spec().name;
     c.names.push_back({label, *best});
     c.names.push_back({"mirror of " + label, mirrored(*best)});
-    c.bests.push_back({label, method.spec().method.value("name", std::string()), *best});
+    c.bests.push_back({label, method.spec().method.value("name", std::string()), *best, finished});
   }
 }
 
@@ -181,7 +185,8 @@ void write_comparison_files(Inputs& in, Output& out, ReportFindings& f) {
     ComparisonFindings c;
     c.summary = summarize(store);
     c.runs = controller_runs(store);
-    if (c.runs.empty()) {
+    if (std::all_of(c.runs.begin(), c.runs.end(),
+                    [](const ControllerRuns& r) { return r.runs.empty(); })) {
       throw std::invalid_argument(store.path() + " has no results yet: nothing to compare.");
     }
     name_controllers(in, c);

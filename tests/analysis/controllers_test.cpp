@@ -75,6 +75,30 @@ TEST(Controllers, RunsAreGroupedByConfigurationAndControllerInSeedOrder) {
   EXPECT_EQ(runs[0].runs[0].pc_1800, 0.75);
   EXPECT_FALSE(runs[0].runs[1].pc_1800.has_value());
   EXPECT_EQ(runs[3].runs[1].seed, 3U);  // seed 2 is the missing job
+  // Each slot knows how many jobs the spec gives it: the one with the missing job is not
+  // complete.
+  for (const ControllerRuns& r : runs) EXPECT_EQ(r.jobs, 4);
+  EXPECT_TRUE(runs[0].complete());
+  EXPECT_FALSE(runs[3].complete());
+}
+
+TEST(Controllers, AControllerWithoutResultsInAConfigurationStillHasItsSlot) {
+  // No result yet for the other controller with 3 groups: its slot is there, empty, so that a
+  // verdict can tell "not run yet" from "not in this database".
+  const Spec spec = parse_spec(nlohmann::json::parse(kComparison));
+  const std::vector<Job> jobs = enumerate_jobs(spec);
+  std::vector<ResultMetrics> results;
+  for (const Job& job : jobs) {
+    if (job.index < 12) results.push_back({job.index, 100, 1, 2, 0.25});
+  }
+  const std::vector<ControllerRuns> runs = controller_runs(spec, jobs, results, {});
+  ASSERT_EQ(runs.size(), 4U);
+  EXPECT_EQ(runs[3].controller, kOther);
+  EXPECT_EQ(runs[3].configuration, "groups=3");
+  EXPECT_TRUE(runs[3].runs.empty());
+  EXPECT_EQ(runs[3].jobs, 4);
+  EXPECT_FALSE(runs[3].complete());
+  EXPECT_TRUE(runs[2].complete());
 }
 
 TEST(Controllers, MirrorSwapsLeftAndRightInEachPair) {
@@ -115,6 +139,39 @@ TEST(Controllers, BetterNeedsALowerMeanAndPBelowOnePercent) {
   EXPECT_LT(mixed.x_cost.mean, mixed.ref_cost.mean);
   EXPECT_GT(mixed.wilcoxon.p_value, kBetterAlpha);
   EXPECT_FALSE(is_better(mixed));
+}
+
+TEST(Controllers, BetterNeedsTheSignedRanksToPointTheWayOfTheMean) {
+  // x costs more than ref on 180 of 200 seeds (by 1.00 .. 2.79, ranks 1..180) and 50 .. 69
+  // less on the other 20 (ranks 181..200): W+ = 16290, W- = 3810, p about 2.7e-14, and the
+  // mean is lower only because of the 20 cheap seeds. Not better.
+  std::vector<double> ref, x;
+  for (int i = 0; i < 200; ++i) {
+    ref.push_back(1000);
+    x.push_back(i < 180 ? 1000 + 1 + 0.01 * i : 1000 - 50 - (i - 180));
+  }
+  const PairedComparison c = compare_costs(runs_of(x), runs_of(ref));
+  EXPECT_LT(c.x_cost.mean, c.ref_cost.mean);
+  EXPECT_EQ(c.wilcoxon.w_plus, 16290);
+  EXPECT_EQ(c.wilcoxon.w_minus, 3810);
+  EXPECT_LT(c.wilcoxon.p_value, 1e-13);
+  EXPECT_GT(c.wilcoxon.p_value, 1e-15);
+  EXPECT_FALSE(is_better(c));
+  // The mirror case: cheaper on 180 seeds, dearer by much on 20 (a higher mean): not better
+  // either, the mean points the other way.
+  std::vector<double> y;
+  for (int i = 0; i < 200; ++i) y.push_back(i < 180 ? 1000 - 1 - 0.01 * i : 1000 + 50 + (i - 180));
+  const PairedComparison d = compare_costs(runs_of(y), runs_of(ref));
+  EXPECT_GT(d.x_cost.mean, d.ref_cost.mean);
+  EXPECT_GT(d.wilcoxon.w_minus, d.wilcoxon.w_plus);
+  EXPECT_FALSE(is_better(d));
+  // Cheaper on 180 seeds and by little dearer on 20: the mean and the ranks agree, better.
+  std::vector<double> z;
+  for (int i = 0; i < 200; ++i) z.push_back(i < 180 ? 1000 - 2 - 0.01 * i : 1000 + 1 + 0.01 * i);
+  const PairedComparison e = compare_costs(runs_of(z), runs_of(ref));
+  EXPECT_LT(e.x_cost.mean, e.ref_cost.mean);
+  EXPECT_GT(e.wilcoxon.w_minus, e.wilcoxon.w_plus);
+  EXPECT_TRUE(is_better(e));
 }
 
 TEST(Controllers, SymmetryMeansTheRatioIntervalHoldsOne) {

@@ -37,6 +37,7 @@ struct Written {
   double cost = 1;
   double pc = 1;
   std::vector<sim::SeriesRow> series;
+  bool missing = false;  // no result stored for this job (a run not done yet)
 };
 
 // A store of `spec_json` in which every job's result is `result(spec, job)`.
@@ -47,6 +48,7 @@ void write_store(const std::string& path, const std::string& spec_json,
   std::vector<ResultRecord> records;
   for (const Job& job : store.jobs()) {
     const Written w = result(store.spec(), job);
+    if (w.missing) continue;
     const sim::Scenario scenario = job_scenario(store.spec(), job);
     const auto groups = static_cast<size_t>(scenario.groups);
     ResultRecord r;
@@ -360,14 +362,45 @@ const std::string kTinyMethodSpec = std::string(R"({"name": "tiny-random",
   "method": {"name": "random", "budget": 4, "seeds_per_candidate": 1, "seed": 1},
   "seeds": {"first": 1000001, "count": 100}})";
 
-sim::Controller tiny_method_best(const TempDir& dir) {
-  test::write_file(dir / "method.json", kTinyMethodSpec);
-  EXPECT_EQ(test::run_swarmgrid({"run", "--spec", dir.file("method.json"), "--db",
-                                 dir.file("method.db"), "--threads", "1"},
-                                dir / "method.log"),
+// The same world searched by a race, so that "beats random" has a method to judge.
+const std::string kTinyRaceSpec = std::string(R"({"name": "tiny-race",
+  "scenario": {"groups": 2, "robots_per_group": 3, "arena": 60.0, "duration": 10.0},
+  )") + test::all_wheels_space() +
+                                  R"(
+  "method": {"name": "race", "budget": 40, "block": 2, "iterations": 1, "seed": 7},
+  "seeds": {"first": 1000001, "count": 100}})";
+
+// Runs the method search of `spec_text` into dir/NAME.db and returns its answer.
+sim::Controller method_best(const TempDir& dir, const std::string& spec_text,
+                            const std::string& name) {
+  test::write_file(dir / (name + ".json"), spec_text);
+  EXPECT_EQ(test::run_swarmgrid({"run", "--spec", dir.file(name + ".json"), "--db",
+                                 dir.file(name + ".db"), "--threads", "1"},
+                                dir / (name + ".log")),
             0);
-  Store store = Store::open_existing(dir.file("method.db"), false);
+  Store store = Store::open_existing(dir.file(name + ".db"), false);
   return method_best_controller(store).value();
+}
+
+sim::Controller tiny_method_best(const TempDir& dir) {
+  return method_best(dir, kTinyMethodSpec, "method");
+}
+
+// The same random search in two batches of two candidates, so that it can be stopped between.
+const std::string kTinyTwoBatchSpec = std::string(R"({"name": "tiny-random",
+  "scenario": {"groups": 2, "robots_per_group": 3, "arena": 60.0, "duration": 10.0},
+  )") + test::all_wheels_space() +
+                                      R"(
+  "method": {"name": "random", "budget": 4, "seeds_per_candidate": 1, "batch": 2, "seed": 1},
+  "seeds": {"first": 1000001, "count": 100}})";
+
+// The method search in dir/method.db as a coordinator leaves it when stopped after the last
+// result but before its final step: every job done, the last stored state not finished.
+void unfinish_method_search(const TempDir& dir) {
+  test::SqlFile db(dir / "method.db", true);
+  ASSERT_EQ(db.scalar("SELECT finished FROM strategy_states ORDER BY step DESC LIMIT 1"), 1);
+  db.exec("DELETE FROM strategy_states WHERE step = (SELECT max(step) FROM strategy_states)");
+  ASSERT_EQ(db.scalar("SELECT finished FROM strategy_states ORDER BY step DESC LIMIT 1"), 0);
 }
 
 // A spec listing `controllers` (zipped) × `extra_axes` × seeds 1..n.
@@ -401,10 +434,12 @@ sim::Controller controller_of(const Spec& spec, const Job& job) {
 }
 
 std::string comparison_report(const TempDir& dir, const std::string& spec,
-                              const std::function<Written(const Spec&, const Job&)>& result) {
+                              const std::function<Written(const Spec&, const Job&)>& result,
+                              const std::vector<std::string>& methods = {"method"}) {
   write_store(dir.file("comparison.db"), spec, result);
   ReportOptions o;
-  o.dbs = {dir.file("method.db"), dir.file("comparison.db")};
+  for (const std::string& m : methods) o.dbs.push_back(dir.file(m + ".db"));
+  o.dbs.push_back(dir.file("comparison.db"));
   o.out_dir = dir.file("out");
   o.snapshots = false;
   write_report(o);
@@ -439,6 +474,114 @@ TEST(Verdicts, BetterThanThePaperNeedsPBelowOnePercent) {
   EXPECT_NE(unclear.find("best of tiny-random against P: **not shown better than the paper's**"),
             std::string::npos)
       << unclear;
+}
+
+// P costs 1000; random's answer R costs 900; the race's answer A costs `a_cost(seed)`; 40
+// seeds.
+std::string beats_random_report(const std::function<double(uint64_t)>& a_cost) {
+  TempDir dir;
+  const sim::Controller r = tiny_method_best(dir);
+  const sim::Controller a = method_best(dir, kTinyRaceSpec, "race");
+  EXPECT_NE(r, a);
+  return comparison_report(
+      dir, comparison_spec({kPaperController, r, a}, "", 40, 10),
+      [&](const Spec& spec, const Job& job) {
+        const sim::Controller c = controller_of(spec, job);
+        return Written{c == kPaperController ? 1000 : c == r ? 900 : a_cost(job.seed), 1, {}};
+      },
+      {"method", "race"});
+}
+
+TEST(Verdicts, BeatsRandomFollowsTheBetterRule) {
+  // Lower than R on every seed: beats random.
+  const std::string beats =
+      beats_random_report([](uint64_t seed) { return 890 - 0.01 * static_cast<double>(seed); });
+  EXPECT_NE(beats.find("- best of tiny-race against best of tiny-random: beats random (ratio 0.98"),
+            std::string::npos)
+      << beats;
+  // Higher on 36 of 40 seeds by a little, lower on 4 by much: the mean is lower and the
+  // two-sided p about 6e-4, but the signed ranks point the other way.
+  const std::string mixed = beats_random_report([](uint64_t seed) {
+    return seed <= 36 ? 901 + 0.01 * static_cast<double>(seed) : 800 - static_cast<double>(seed);
+  });
+  EXPECT_NE(mixed.find("- best of tiny-race against best of tiny-random: does not beat random"),
+            std::string::npos)
+      << mixed;
+  // Higher on every seed: does not.
+  const std::string worse =
+      beats_random_report([](uint64_t seed) { return 910 + 0.01 * static_cast<double>(seed); });
+  EXPECT_NE(worse.find("- best of tiny-race against best of tiny-random: does not beat random"),
+            std::string::npos)
+      << worse;
+}
+
+TEST(Verdicts, ConfirmationWithAMissingRunIsIncomplete) {
+  TempDir dir;
+  const sim::Controller b = tiny_method_best(dir);
+  const std::string md = comparison_report(
+      dir, comparison_spec({kPaperController, b, mirrored(b)}, "", 20, 10),
+      [&](const Spec& spec, const Job& job) {
+        const double p = 100 + static_cast<double>(job.seed);
+        Written w{controller_of(spec, job) == kPaperController ? p : p - 5, 1, {}};
+        w.missing = controller_of(spec, job) == b && job.seed == 7;
+        return w;
+      });
+  EXPECT_NE(md.find("- best of tiny-random against P: **incomplete**: best of tiny-random has 19 "
+                    "of 20 runs;"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("- Mirror of best of tiny-random: **incomplete**: best of tiny-random has 19 "
+                    "of 20 runs;"),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("a better controller than the paper's**"), std::string::npos) << md;
+}
+
+TEST(Verdicts, AnUnfinishedSearchHasNoAnswerYet) {
+  TempDir dir;
+  method_best(dir, kTinyTwoBatchSpec, "method");
+  unfinish_method_search(dir);
+  // Its incumbent after the first batch, the controller the comparison ran.
+  const sim::Controller b = [&] {
+    Store store = Store::open_existing(dir.file("method.db"), false);
+    return method_best_controller(store).value();
+  }();
+  const std::string md = comparison_report(
+      dir, comparison_spec({kPaperController, b, mirrored(b)}, "", 20, 10),
+      [&](const Spec& spec, const Job& job) {
+        const double p = 100 + static_cast<double>(job.seed);
+        return Written{controller_of(spec, job) == kPaperController ? p : p - 5, 1, {}};
+      });
+  EXPECT_EQ(md.find("best of tiny-random"), std::string::npos) << md;
+  EXPECT_NE(md.find("- best so far of tiny-random against P: **incomplete**: the search random "
+                    "has not finished;"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| best so far of tiny-random |"), std::string::npos) << md;
+}
+
+TEST(Verdicts, GeneralisationWithAMissingRunIsIncomplete) {
+  TempDir dir;
+  const sim::Controller b = tiny_method_best(dir);
+  const std::string md = comparison_report(
+      dir,
+      comparison_spec({kPaperController, b}, R"([{"field": "groups", "values": [2, 3]}])", 4, 1800),
+      [&](const Spec& spec, const Job& job) {
+        const int groups = job_scenario(spec, job).groups;
+        Written w;
+        w.pc = 0.99;
+        for (int k = 0; k <= 3; ++k) {
+          w.series.push_back({600.0 * k, 10, 1, 0.99, std::vector<double>(groups, 0.99)});
+        }
+        // P's runs with 3 groups: none stored yet.
+        w.missing = controller_of(spec, job) == kPaperController && groups == 3;
+        return w;
+      });
+  EXPECT_NE(md.find("- best of tiny-random: **incomplete**: P in groups=3 has 0 of 4 runs; 1 of "
+                    "2 configurations lack it or P with a row at 1800 s (the rule needs every "
+                    "configuration); none of the 1 checked fails.\n"),
+            std::string::npos)
+      << md;
 }
 
 TEST(Verdicts, ReportWithAComparisonIsTitledBeyondThePaper) {
