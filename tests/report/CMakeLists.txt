@@ -18,3 +18,9 @@ add_executable(verdict_test verdict_test.cpp)
 target_link_libraries(verdict_test PRIVATE swarmgrid_report swarmgrid_analysis swarmgrid_store
                                            swarmgrid_test_support GTest::gtest_main)
 gtest_discover_tests(verdict_test PROPERTIES LABELS report)
+
+# The committed confirmation and generalisation CSVs of docs/results/controller-6d against SQL
+# on the committed databases, independently of analysis/.
+add_executable(published_comparison_csv_test published_comparison_csv_test.cpp)
+target_link_libraries(published_comparison_csv_test PRIVATE swarmgrid_test_support GTest::gtest_main)
+gtest_discover_tests(published_comparison_csv_test PROPERTIES LABELS report)

@@ -7,7 +7,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "analysis/convergence.h"
 #include "process.h"
@@ -35,6 +38,37 @@ const char* const kGridSpec = R"({"name": "converge-grid",
   "axes": [{"field": "controller.vl2", "values": [-0.7, 0.0, 1.0]},
            {"field": "controller.vr2", "values": [-1.0, 0.0]}],
   "seeds": 3})";
+
+// The data rows of the first markdown table after the first `intro` at or after `from`, each
+// as column name -> cell text.
+std::vector<std::map<std::string, std::string>> markdown_table_after(const std::string& md,
+                                                                     const std::string& intro,
+                                                                     size_t from) {
+  const auto cells = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::istringstream in(line.substr(1));  // past the leading '|'
+    for (std::string cell; std::getline(in, cell, '|');) {
+      const size_t a = cell.find_first_not_of(' '), b = cell.find_last_not_of(' ');
+      out.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+    }
+    return out;
+  };
+  std::vector<std::map<std::string, std::string>> rows;
+  const size_t at = md.find(intro, from);
+  if (at == std::string::npos) return rows;
+  std::istringstream in(md.substr(md.find("\n|", at) + 1));
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = cells(line);
+  std::getline(in, line);  // |---|---|
+  while (std::getline(in, line) && line.rfind("|", 0) == 0) {
+    const std::vector<std::string> values = cells(line);
+    std::map<std::string, std::string> row;
+    for (size_t i = 0; i < header.size() && i < values.size(); ++i) row[header[i]] = values[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
 
 std::string fixed4(double v) {
   char b[64];
@@ -127,15 +161,37 @@ TEST(Convergence, ReportHasAMethodSectionWithTheGridsReferences) {
       "SELECT best_candidate FROM strategy_states WHERE best_candidate IS NOT NULL ORDER BY "
       "step DESC LIMIT 1");
   const auto best_stats = m.reals(
-      "SELECT COUNT(*), LN(AVG(r.cost)) FROM jobs j JOIN results r ON r.job_id = j.id WHERE "
+      "SELECT COUNT(*), AVG(r.cost) FROM jobs j JOIN results r ON r.job_id = j.id WHERE "
       "j.candidate = " +
       std::to_string(best));
-  const std::string answer_row = "| " + std::to_string(best) + " |";
-  EXPECT_NE(md.find(answer_row, section), std::string::npos);
-  const std::string ln_prefix = fixed4(best_stats[0][1]).substr(0, 6);  // "14.41" or so
-  EXPECT_NE(md.find("| " + std::to_string(static_cast<int64_t>(best_stats[0][0])) + " | ", section),
-            std::string::npos);
-  EXPECT_NE(md.find(ln_prefix, section), std::string::npos);
+  // Two passes for the standard error: the sum-of-squares formula loses digits.
+  const std::string of_best =
+      " FROM jobs j JOIN results r ON r.job_id = j.id WHERE j.candidate = " + std::to_string(best);
+  const auto best_sum_sq =
+      m.reals("SELECT SUM((r.cost - (SELECT AVG(r.cost)" + of_best +
+              ")) * (r.cost - (SELECT AVG(r.cost)" + of_best + ")))" + of_best);
+  const auto best_row =
+      m.rows("SELECT generation, phase FROM candidates WHERE id = " + std::to_string(best));
+  ASSERT_EQ(best_row.size(), 1u);
+  const auto best_values =
+      m.reals("SELECT vl2, vr2 FROM candidates WHERE id = " + std::to_string(best))[0];
+  // The answer's table: one row, its columns parsed and compared one by one.
+  const auto answer = markdown_table_after(md, "The strategy's answer", section);
+  ASSERT_EQ(answer.size(), 1u) << md.substr(section);
+  const auto& row = answer[0];
+  EXPECT_EQ(row.at("candidate"), std::to_string(best));
+  EXPECT_EQ(std::stod(row.at("vl2")), best_values[0]);
+  EXPECT_EQ(std::stod(row.at("vr2")), best_values[1]);
+  EXPECT_EQ(row.at("generation"), best_row[0][0]);
+  EXPECT_EQ(row.at("phase"), best_row[0][1]);
+  const double n = best_stats[0][0], mean = best_stats[0][1];
+  EXPECT_EQ(row.at("n"), std::to_string(static_cast<int64_t>(n)));
+  // SQLite's AVG sums in its own order: equal to rounding.
+  EXPECT_NEAR(std::stod(row.at("mean_cost")), mean, 1e-12 * mean);
+  EXPECT_NEAR(std::stod(row.at("ln_mean_cost")), std::log(mean), 1e-12);
+  const double sem = std::sqrt(best_sum_sq[0][0] / (n - 1)) / std::sqrt(n);
+  EXPECT_NEAR(std::stod(row.at("sem_cost")), sem, 1e-6 * sem);
+  EXPECT_EQ(row.at("strategy_best"), "1");
   // The top-10 table has ten rows (the search ran more than ten candidates).
   const auto top = md.find("The ten candidates", section);
   ASSERT_NE(top, std::string::npos);
