@@ -12,3 +12,14 @@ target_compile_definitions(swarmgrid_test_support PUBLIC SWARMGRID_EXE="$<TARGET
                            SWARMGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(swarmgrid_test_support PUBLIC SQLite::SQLite3)
 add_dependencies(swarmgrid_test_support swarmgrid)
+
+# Under CI=true a skipped gtest fails: skips_fail_under_ci.cpp, compiled once and linked into
+# every gtest executable by tests/CMakeLists.txt; the probe proves it both ways.
+add_library(swarmgrid_skips_fail_under_ci OBJECT skips_fail_under_ci.cpp)
+target_link_libraries(swarmgrid_skips_fail_under_ci PRIVATE GTest::gtest)
+add_executable(skip_probe_test skip_probe_test.cpp)
+target_link_libraries(skip_probe_test PRIVATE GTest::gtest_main)
+add_test(NAME skip_fails_under_ci
+         COMMAND ${CMAKE_COMMAND} -DPROBE=$<TARGET_FILE:skip_probe_test>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_skip_rule.cmake)
+set_tests_properties(skip_fails_under_ci PROPERTIES LABELS layout)

@@ -24,13 +24,35 @@ gtest_discover_tests(cli_errors_test PROPERTIES LABELS faults TIMEOUT 120)
 # 3. The fuzz targets: configure and build tests/fuzz with clang in a tree of its own, then run
 # each target on its seed corpus for SWARMGRID_FUZZ_SECONDS; any crash fails the test.
 set(SWARMGRID_FUZZ_SECONDS 45 CACHE STRING "Seconds of fuzzing per target in the ctest run")
+# Under CI (CI=true, as .ci/run runs) the fuzz run must exist: deploy/setup.sh installs clang
+# and libFuzzer, so a clang++ that is missing or cannot link a fuzzer fails the configure step
+# loudly instead of dropping the test. Elsewhere the test is left out, with a message.
 find_program(SWARMGRID_CLANGXX NAMES clang++ clang++-14)
-if(SWARMGRID_CLANGXX)
+set(fuzz_problem "")
+if(NOT SWARMGRID_CLANGXX)
+  set(fuzz_problem "clang++ not found")
+else()
+  set(probe_dir ${CMAKE_BINARY_DIR}/fuzz-probe)
+  file(WRITE ${probe_dir}/probe.cpp
+       "#include <cstddef>\n#include <cstdint>\nextern \"C\" int LLVMFuzzerTestOneInput(const "
+       "uint8_t*, size_t) { return 0; }\n")
+  execute_process(COMMAND ${SWARMGRID_CLANGXX} -fsanitize=fuzzer,address,undefined
+                          ${probe_dir}/probe.cpp -o ${probe_dir}/probe
+                  RESULT_VARIABLE probe_code ERROR_VARIABLE probe_error OUTPUT_QUIET)
+  if(NOT probe_code EQUAL 0)
+    string(STRIP "${probe_code} ${probe_error}" why)
+    set(fuzz_problem "${SWARMGRID_CLANGXX} cannot link a libFuzzer target (${why})")
+  endif()
+endif()
+if(fuzz_problem STREQUAL "")
   add_test(NAME faults_fuzz_bounded
            COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_SOURCE_DIR}/tests/fuzz
                    -DBINARY=${CMAKE_BINARY_DIR}/fuzz-tree -DCXX=${SWARMGRID_CLANGXX}
                    -DSECONDS=${SWARMGRID_FUZZ_SECONDS} -P ${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzz.cmake)
   set_tests_properties(faults_fuzz_bounded PROPERTIES LABELS "faults;fuzz" TIMEOUT 900)
+elseif("$ENV{CI}" STREQUAL "true")
+  message(FATAL_ERROR "under CI the fuzz targets must be built and run, but ${fuzz_problem}; "
+                      "deploy/setup.sh installs clang and libclang-rt-14-dev")
 else()
-  message(STATUS "clang++ not found: the faults_fuzz_bounded test is not registered")
+  message(STATUS "${fuzz_problem}: the faults_fuzz_bounded test is not registered")
 endif()
