@@ -14,11 +14,56 @@
 
 namespace swarmgrid::test {
 
+namespace {
+
+// The build's binary as nobody can start it: one copy per test process, in a SharedDir, since
+// the build tree may sit under a folder only its owner can enter (a clone in root's home or in
+// a `mktemp -d` folder).
+const std::filesystem::path& shared_binary() {
+  static const SharedDir dir;
+  static const std::filesystem::path exe = copy_binary(SWARMGRID_EXE, dir.path());
+  return exe;
+}
+
+// A path a run as nobody must reach, and whether it must also enter it (a folder).
+struct Reach {
+  std::string path;
+  bool enter = false;
+};
+
+// The paths a run as nobody must reach: its working directory and every absolute argument,
+// each as its deepest part that exists now (a file it will create needs its folder).
+std::vector<Reach> paths_to_reach(const std::vector<std::string>& args,
+                                  const std::filesystem::path& cwd) {
+  std::vector<Reach> out;
+  std::vector<std::filesystem::path> candidates;
+  if (!cwd.empty()) candidates.push_back(cwd);
+  for (const std::string& a : args) {
+    if (!a.empty() && a[0] == '/') candidates.push_back(a);
+  }
+  for (std::filesystem::path p : candidates) {
+    std::error_code ec;
+    while (!std::filesystem::exists(p, ec) && p.has_parent_path() && p != p.parent_path()) {
+      p = p.parent_path();
+    }
+    out.push_back({p.string(), std::filesystem::is_directory(p, ec)});
+  }
+  return out;
+}
+
+}  // namespace
+
 Outcome run_limited(const std::vector<std::string>& args, const std::filesystem::path& log,
                     const Limits& limits) {
   std::filesystem::remove(log);
-  std::vector<std::string> argv_storage = {limits.exe.empty() ? SWARMGRID_EXE
-                                                              : limits.exe.string()};
+  const bool drop = limits.as_nobody && ::geteuid() == 0;
+  // Whatever runs as another user gets a binary it can start; a test that names its own
+  // binary (limits.exe) keeps it, to test that case.
+  const std::filesystem::path exe = !limits.exe.empty() ? limits.exe
+                                    : drop              ? shared_binary()
+                                                        : std::filesystem::path(SWARMGRID_EXE);
+  const std::vector<Reach> reach = drop ? paths_to_reach(args, limits.cwd) : std::vector<Reach>{};
+  std::vector<std::string> argv_storage = {exe.string()};
   argv_storage.insert(argv_storage.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& a : argv_storage) argv.push_back(a.data());
@@ -39,8 +84,17 @@ Outcome run_limited(const std::vector<std::string>& args, const std::filesystem:
       const rlimit rl{static_cast<rlim_t>(limits.file_size), static_cast<rlim_t>(limits.file_size)};
       ::setrlimit(RLIMIT_FSIZE, &rl);
     }
-    if (limits.as_nobody && ::geteuid() == 0) {
+    if (drop) {
       if (::setgid(65534) != 0 || ::setuid(65534) != 0) ::_exit(126);
+      // A file nobody cannot reach is the test's mistake, not the product's: say which (in the
+      // log the test prints) rather than let the command fail for a reason it never sees.
+      for (const Reach& r : reach) {
+        if (::access(r.path.c_str(), r.enter ? X_OK : F_OK) == 0) continue;
+        const std::string why = "run_limited: nobody cannot reach " + r.path +
+                                ": put what a run as nobody reads or writes in a SharedDir\n";
+        if (::write(2, why.data(), why.size()) < 0) ::_exit(124);
+        ::_exit(124);
+      }
     }
     ::execv(argv[0], argv.data());
     ::_exit(127);

@@ -15,9 +15,14 @@ struct Outcome {
   std::string output;  // stdout and stderr together
 };
 
+// as_nobody: when root, the command runs as uid/gid 65534 so that file modes apply. It then
+// runs a copy of the build's binary that nobody can start (unless `exe` names another), and
+// exits 124 with a sentence naming the path when its working directory or an absolute path
+// among its arguments (or, for a file still to be made, its folder) is out of nobody's reach:
+// such files belong in a SharedDir.
 struct Limits {
   long long file_size = -1;   // RLIMIT_FSIZE in bytes (SIGXFSZ ignored), -1: none
-  bool as_nobody = false;     // when root, drop to uid/gid 65534 so that file modes apply
+  bool as_nobody = false;     // see above
   std::filesystem::path cwd;  // working directory; empty: inherited
   std::filesystem::path exe;  // the binary to run; empty: the build's (SWARMGRID_EXE)
   int timeout_s = 120;
@@ -40,8 +45,8 @@ class SharedDir {
   std::filesystem::path path_;
 };
 
-// Copies the binary `exe` into `dir` (mode 0755) and returns the copy's path: what Limits::exe
-// takes for a run as nobody, who may not be able to reach the build tree.
+// Copies the binary `exe` into `dir` (mode 0755) and returns the copy's path, for a run as nobody,
+// who may not be able to reach the build tree (run_limited does this itself for the build's).
 std::filesystem::path copy_binary(const std::filesystem::path& exe,
                                   const std::filesystem::path& dir);
 

@@ -339,15 +339,19 @@ TEST_F(StorageFaults, FullDiskMidSearchKeepsResultsAndResumeFinishes) {
 // A WAL database in a folder this user cannot write is still read (status), and a writer is
 // told why it cannot write; a -shm left unwritable names itself and the fix. Nothing changes.
 TEST_F(StorageFaults, ReadOnlyFolderAndSideFilesAreNamed) {
-  const auto folder = dir / "ro";
+  // What nobody reads and writes lives in a SharedDir: `dir` may be under a private TMPDIR.
+  SharedDir shared;
+  const auto folder = shared / "ro";
   std::filesystem::create_directory(folder);
   const auto db = folder / "search.db";
   finished_search(db);
+  std::filesystem::copy_file(dir / "stored.json", shared / "stored.json");
+  std::filesystem::permissions(shared / "stored.json", std::filesystem::perms::others_read,
+                               std::filesystem::perm_options::add);  // whatever the umask
   ASSERT_FALSE(std::filesystem::exists(db.string() + "-shm"));
   const std::string bytes = read_file(db);
   Limits nobody;
   nobody.as_nobody = true;
-  std::filesystem::permissions(dir.path(), std::filesystem::perms::all);
   std::filesystem::permissions(db, std::filesystem::perms::all);
   using std::filesystem::perms;
   std::filesystem::permissions(folder, perms::owner_all | perms::group_read | perms::group_exec |
@@ -355,17 +359,40 @@ TEST_F(StorageFaults, ReadOnlyFolderAndSideFilesAreNamed) {
   const Outcome status = run_limited({"status", "--db", db.string()}, dir / "o.log", nobody);
   EXPECT_EQ(status.code, 0) << status.output;
   EXPECT_NE(status.output.find("8 done"), std::string::npos) << status.output;
-  expect_one_sentence(run_limited(run_args(dir / "stored.json", db), dir / "o.log", nobody),
+  expect_one_sentence(run_limited(run_args(shared / "stored.json", db), dir / "o.log", nobody),
                       "is not writable by this user", "read-only folder, run");
   std::filesystem::permissions(folder, perms::all);
   write_file(db.string() + "-shm", "");
   std::filesystem::permissions(db.string() + "-shm",
                                perms::owner_read | perms::group_read | perms::others_read);
-  const Outcome shm = run_limited(run_args(dir / "stored.json", db), dir / "o.log", nobody);
+  const Outcome shm = run_limited(run_args(shared / "stored.json", db), dir / "o.log", nobody);
   expect_one_sentence(shm, db.string() + "-shm is not writable by this user",
                       "read-only -shm, run");
   EXPECT_NE(shm.output.find("remove it (SQLite rebuilds it)"), std::string::npos) << shm.output;
   EXPECT_EQ(read_file(db), bytes) << "the database was not modified";
+}
+
+// A run as nobody gets a binary it can start whatever folder the build tree is in, and a path
+// it cannot reach is named as the test's mistake (exit 124), not left to fail as the product's.
+TEST_F(StorageFaults, RunsAsNobodyGetABinaryAndAreToldWhatTheyCannotReach) {
+  if (::geteuid() != 0) GTEST_SKIP() << "only root can run a command as nobody";
+  Limits nobody;
+  nobody.as_nobody = true;
+  const Outcome version = run_limited({"--version"}, dir / "o.log", nobody);
+  EXPECT_EQ(version.code, 0) << version.output;
+  const auto private_folder = dir / "private";
+  std::filesystem::create_directories(private_folder);
+  std::filesystem::permissions(private_folder, std::filesystem::perms::owner_all);
+  finished_search(private_folder / "search.db");
+  const Outcome status = run_limited({"status", "--db", (private_folder / "search.db").string()},
+                                     dir / "o.log", nobody);
+  EXPECT_EQ(status.code, 124) << status.output;
+  EXPECT_NE(status.output.find("nobody cannot reach " + private_folder.string() + "/search.db"),
+            std::string::npos)
+      << status.output;
+  nobody.cwd = private_folder;
+  const Outcome in_private = run_limited({"--version"}, dir / "o.log", nobody);
+  EXPECT_EQ(in_private.code, 124) << in_private.output;
 }
 
 }  // namespace
