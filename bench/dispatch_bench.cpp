@@ -1,8 +1,8 @@
 // Dispatch cost of the coordinator: a whole search over loopback TCP with the SQLite store
 // enabled, served to in-process workers whose job runner does nothing (it returns a well-formed
 // result at once). items_per_second is the coordinator's jobs/s: leases granted, results
-// validated and committed in batches. Issue 3 asks for >= 5,000 jobs/s so that on real jobs
-// (under a second each) dispatch is < 1 % of the time.
+// validated and committed in batches. The target is >= 5,000 jobs/s: real jobs take under a
+// second each, so dispatch then stays below 1 % of a search's time.
 //
 //   build/dispatch_bench --benchmark_counters_tabular=true
 

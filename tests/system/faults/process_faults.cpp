@@ -1,4 +1,4 @@
-// Process faults (issue 5): a search of 300 short jobs served by a real coordinator on
+// Process faults: a search of 300 short jobs served by a real coordinator on
 // 127.0.0.1 to 4 worker processes, while a seeded schedule SIGKILLs workers (and starts new
 // ones), SIGSTOPs one past its lease and SIGCONTs it, and SIGKILLs the coordinator (restarted
 // on the same file) at least twice. Then, by SQL on the files: every job has exactly one result,
