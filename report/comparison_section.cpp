@@ -219,7 +219,9 @@ void confirmation_verdicts(std::ostream& md, const ComparisonFindings& f,
   md << '\n';
 }
 
-// Several configurations: in each, each method's answer against P on pc at 1800 s.
+// Several configurations: in each, each method's answer against P on pc at 1800 s. The rule
+// needs every configuration: one that lacks either, or their row at 1800 s, makes it
+// "incomplete".
 void generalisation_verdicts(std::ostream& md, const ComparisonFindings& f,
                              const std::vector<std::string>& configs) {
   md << "Verdicts (rules fixed before the runs): the multitask claim holds for a controller when "
@@ -263,8 +265,6 @@ void generalisation_verdicts(std::ostream& md, const ComparisonFindings& f,
         for (size_t i = 0; i < failed.size(); ++i) md << (i ? "; " : "") << failed[i];
         md << ".\n";
       }
-    } else if (checked == 0) {
-      md << "no configuration holds both it and P with a row at 1800 s.\n";
     } else if (failed.empty()) {
       md << "**holds** in all " << count_text(checked, "configuration", "configurations") << ".\n";
     } else {
