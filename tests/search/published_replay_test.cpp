@@ -107,11 +107,13 @@ std::string batch_difference(const SqlFile& db, const strategy::Batch& batch,
 std::string replay(const std::filesystem::path& path, int64_t* batches_replayed) {
   const SqlFile db(path);
   const Spec spec = parse_spec(json::parse(db.rows("SELECT spec_json FROM searches")[0][0]));
-  if (!spec.adaptive()) return path.string() + " is not a method search";
-  std::unique_ptr<strategy::Strategy> strategy = strategy::make_strategy(
-      spec.method, search_box(spec), strategy::SeedRange{spec.seed_first, spec.seed_count});
+  const MethodSearch* search = spec.method_search();
+  if (search == nullptr) return path.string() + " is not a method search";
+  std::unique_ptr<strategy::Strategy> strategy =
+      strategy::make_strategy(search->method, search_box(*search),
+                              strategy::SeedRange{search->seed_first, search->seed_count});
   std::string columns;
-  for (const SpaceField& f : spec.space) columns += ", j.\"" + f.axis.column + "\"";
+  for (const SpaceField& f : search->space) columns += ", j.\"" + f.axis.column + "\"";
   const auto steps = db.rows(
       "SELECT step, first_job, jobs, finished, simulations_used, COALESCE(best_candidate, -1) "
       "FROM strategy_states ORDER BY step");
@@ -189,7 +191,7 @@ std::vector<double> stored_answer(const char* file) {
   const SqlFile db(kResults / file);
   const Spec spec = parse_spec(json::parse(db.rows("SELECT spec_json FROM searches")[0][0]));
   std::string columns;
-  for (const SpaceField& f : spec.space) {
+  for (const SpaceField& f : spec.method_search()->space) {
     columns += std::string(columns.empty() ? "" : ", ") + "c.\"" + f.axis.column + "\"";
   }
   return db

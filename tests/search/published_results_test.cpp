@@ -123,9 +123,9 @@ StoredJob read_job(const SqlFile& db, const Spec& spec, int64_t id) {
   job.key = text[0][1];
   job.groups = json::parse(text[0][2]);
   job.seed = std::stoull(text[0][3]);
-  if (spec.adaptive()) {
+  if (const MethodSearch* search = spec.method_search()) {
     std::string columns;
-    for (const SpaceField& f : spec.space) {
+    for (const SpaceField& f : search->space) {
       columns += (columns.empty() ? "\"" : ", \"") + f.axis.column + "\"";
     }
     job.coordinates = db.reals("SELECT " + columns + " FROM jobs WHERE id = " + text[0][0])[0];
@@ -179,7 +179,7 @@ Sample read_sample(const std::filesystem::path& path, Coverage coverage) {
 // the stored spec has this key.
 std::optional<Job> stored_job(const Sample& sample, const std::map<std::string, Job>& by_key,
                               const StoredJob& s) {
-  if (sample.spec.adaptive()) {
+  if (sample.spec.method_search() != nullptr) {
     Job job{s.id, {}, s.seed};
     for (double x : s.coordinates) job.values.push_back(Value::of(Decimal::from_double(x)));
     return job;
