@@ -56,21 +56,23 @@ void ContactSolver::init(int robots, double arena, double radius) {
   list_valid_ = false;
   const size_t capacity = static_cast<size_t>(robots) * kMaxPairsPerRobot;
   pair_count_ = 0;
-  levels_ = 0;
+  // Two sentinel points after the robots, far apart: the pair that pads a level.
+  points_.assign(static_cast<size_t>(robots) + 2, Point{0, 0});
+  points_[robots] = {-1e6, -1e6};
+  points_[robots + 1] = {1e6, 1e6};
   first_.assign(static_cast<size_t>(robots) + 1, 0);
   partner_.assign(capacity, 0);
-  run_i_.assign(capacity, 0);
-  run_j_.assign(capacity, 0);
+  // Every level may get a pad: at most twice the pairs.
+  run_i_.assign(2 * capacity, 0);
+  run_j_.assign(2 * capacity, 0);
+  run_count_ = 0;
   level_start_.assign(capacity + 2, 0);
   swept_i_.assign(capacity, 0);
   swept_j_.assign(capacity, 0);
   robot_level_.assign(robots, 0);
   pair_level_.assign(capacity, 0);
-  correction_.assign(robots, 0.0);
-  saved_x_.assign(robots, 0.0);
-  saved_y_.assign(robots, 0.0);
-  built_x_.assign(robots, 0.0);
-  built_y_.assign(robots, 0.0);
+  correction_.assign(2 * (static_cast<size_t>(robots) + 2), 0.0);
+  built_.assign(robots, Point{0, 0});
   by_x_.resize(robots);
   std::iota(by_x_.begin(), by_x_.end(), 0u);
 }
@@ -78,13 +80,14 @@ void ContactSolver::init(int robots, double arena, double radius) {
 // Sort and sweep along x: robots stay nearly sorted between builds, so the insertion sort is
 // nearly linear. The pairs are then put in (i, j) order by a counting sort on i and an
 // insertion sort of each robot's few partners, and scheduled by level.
-bool ContactSolver::build_list(std::span<const double> x, std::span<const double> y) {
+bool ContactSolver::build_list() {
   const double reach = 2 * radius_ + kMargin;
   const double reach2 = reach * reach;
+  const Point* p = points_.data();
   for (int a = 1; a < n_; ++a) {
     const uint32_t v = by_x_[a];
     int b = a - 1;
-    while (b >= 0 && x[by_x_[b]] > x[v]) {
+    while (b >= 0 && p[by_x_[b]].x > p[v].x) {
       by_x_[b + 1] = by_x_[b];
       --b;
     }
@@ -97,9 +100,9 @@ bool ContactSolver::build_list(std::span<const double> x, std::span<const double
     const uint32_t i = by_x_[a];
     for (int b = a + 1; b < n_; ++b) {
       const uint32_t j = by_x_[b];
-      const double dx = x[j] - x[i];
+      const double dx = p[j].x - p[i].x;
       if (dx >= reach) break;
-      const double dy = y[j] - y[i];
+      const double dy = p[j].y - p[i].y;
       if (dx * dx + dy * dy >= reach2) continue;
       if (pair_count_ == capacity) return false;
       const uint32_t lo = std::min(i, j), hi = std::max(i, j);
@@ -114,119 +117,130 @@ bool ContactSolver::build_list(std::span<const double> x, std::span<const double
   for (int i = 0; i < n_; ++i) robot_level_[i] = first_[i];
   for (size_t k = 0; k < pair_count_; ++k) partner_[robot_level_[swept_i_[k]]++] = swept_j_[k];
   for (int i = 0; i < n_; ++i) {  // a robot has a few partners: insertion sort
-    uint32_t* p = partner_.data();
+    uint32_t* q = partner_.data();
     for (uint32_t a = first_[i] + 1; a < first_[i + 1]; ++a) {
-      const uint32_t v = p[a];
+      const uint32_t v = q[a];
       uint32_t b = a;
-      for (; b > first_[i] && p[b - 1] > v; --b) p[b] = p[b - 1];
-      p[b] = v;
+      for (; b > first_[i] && q[b - 1] > v; --b) q[b] = q[b - 1];
+      q[b] = v;
     }
   }
   schedule_levels();
-  std::copy(x.begin(), x.end(), built_x_.begin());
-  std::copy(y.begin(), y.end(), built_y_.begin());
+  std::copy(points_.begin(), points_.begin() + n_, built_.begin());
   return true;
 }
 
 // Levels in (i, j) order: a pair comes one level after the latest earlier pair on either of
-// its robots. Then a counting sort by level, stable, so each level keeps (i, j) order.
+// its robots. Then a counting sort by level, stable, so each level keeps (i, j) order. Each
+// level is padded to an even length with the pair of the two sentinel points, which never
+// overlap, so that the pass takes its pairs two at a time without a pair of the next level.
 void ContactSolver::schedule_levels() {
   std::fill(robot_level_.begin(), robot_level_.end(), 0u);
-  levels_ = 0;
+  size_t levels = 0;
   for (int i = 0; i < n_; ++i) {
     for (uint32_t k = first_[i]; k < first_[i + 1]; ++k) {
       const uint32_t j = partner_[k];
       const uint32_t level = std::max(robot_level_[i], robot_level_[j]) + 1;
       robot_level_[i] = robot_level_[j] = level;
       pair_level_[k] = level - 1;
-      levels_ = std::max<size_t>(levels_, level);
+      levels = std::max<size_t>(levels, level);
     }
   }
-  std::fill(level_start_.begin(), level_start_.begin() + static_cast<long>(levels_) + 2, 0u);
-  for (size_t k = 0; k < pair_count_; ++k) ++level_start_[pair_level_[k] + 2];
-  for (size_t l = 2; l < levels_ + 2; ++l) level_start_[l] += level_start_[l - 1];
-  // level_start_[l + 1] is now the fill cursor of level l; after filling it is level l's end.
+  // level_start_[l + 1] counts level l's pairs, rounded up to even; then prefix sums.
+  std::fill(level_start_.begin(), level_start_.begin() + static_cast<long>(levels) + 2, 0u);
+  for (size_t k = 0; k < pair_count_; ++k) ++level_start_[pair_level_[k] + 1];
+  constexpr uint32_t stride = sizeof(Point);
+  const uint32_t sentinel_a = static_cast<uint32_t>(n_) * stride, sentinel_b = sentinel_a + stride;
+  for (size_t l = 1; l <= levels; ++l) level_start_[l] += level_start_[l] & 1;
+  for (size_t l = 1; l <= levels; ++l) level_start_[l] += level_start_[l - 1];
+  run_count_ = level_start_[levels];
+  // The pads: the last slot of each odd level (overwritten below when the level is full).
+  for (size_t l = 0; l < levels; ++l) {
+    run_i_[level_start_[l + 1] - 1] = sentinel_a;
+    run_j_[level_start_[l + 1] - 1] = sentinel_b;
+  }
   for (int i = 0; i < n_; ++i) {
     for (uint32_t k = first_[i]; k < first_[i + 1]; ++k) {
-      const uint32_t slot = level_start_[pair_level_[k] + 1]++;
-      run_i_[slot] = static_cast<uint32_t>(i);
-      run_j_[slot] = partner_[k];
+      const uint32_t slot = level_start_[pair_level_[k]]++;
+      run_i_[slot] = static_cast<uint32_t>(i) * stride;
+      run_j_[slot] = partner_[k] * stride;
     }
   }
 }
 
-bool ContactSolver::listed_pairs(double* x, double* y) {
+// Two pairs of one level per SSE2 instruction, in level order. The pairs of a level share no
+// robot, so their square roots and divisions overlap, and each pair reads exactly the positions
+// it would read in the (i, j) pass. The arithmetic is resolve_pair's, element by element.
+// A pair that does not overlap subtracts +0 from each coordinate, which leaves every double
+// unchanged (x − (+0) = x, also for ±0): no branch depends on the overlap test. Coincident
+// centres (never seen outside hand-built tests) make 0·∞ = NaN in the push; the pass is then
+// redone pair by pair with resolve_pair, from the positions it started with.
+bool ContactSolver::listed_pairs() {
   const double diameter = 2 * radius_;
-  double* correction = correction_.data();
+  char* const points = reinterpret_cast<char*>(points_.data());
+  char* const correction = reinterpret_cast<char*>(correction_.data());
   const uint32_t* run_i = run_i_.data();
   const uint32_t* run_j = run_j_.data();
+  const size_t count = run_count_;  // a local: the stores below could alias a member
 #if defined(__SSE2__)
   const __m128d diameter2 = _mm_set1_pd(diameter), squared = _mm_set1_pd(diameter * diameter);
-  const __m128d half_factor = _mm_set1_pd(0.5), zero = _mm_setzero_pd();
-  __m128d any = zero;
-#endif
-  bool touched = false;
-  for (size_t level = 0; level < levels_; ++level) {
-    uint32_t k = level_start_[level];
-    const uint32_t end = level_start_[level + 1];
-#if defined(__SSE2__)
-    // Two pairs per instruction: element-wise IEEE operations give the same bits in either
-    // lane as the scalar code of resolve_pair (tests/sim/oracle_test compares every step).
-    for (; k + 2 <= end; k += 2) {
-      const uint32_t i0 = run_i[k], j0 = run_j[k], i1 = run_i[k + 1], j1 = run_j[k + 1];
-      const __m128d xi = _mm_setr_pd(x[i0], x[i1]), yi = _mm_setr_pd(y[i0], y[i1]);
-      const __m128d xj = _mm_setr_pd(x[j0], x[j1]), yj = _mm_setr_pd(y[j0], y[j1]);
-      const __m128d dx = _mm_sub_pd(xj, xi), dy = _mm_sub_pd(yj, yi);
-      const __m128d dist2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));
-      const __m128d overlap = _mm_cmplt_pd(dist2, squared);  // not (dist2 >= diameter²)
-      if (_mm_movemask_pd(_mm_and_pd(overlap, _mm_cmpeq_pd(dist2, zero)))) {
-        // Coincident centres (never seen outside hand-built tests): the scalar rule.
-        for (uint32_t m = k; m < k + 2; ++m) {
-          const double moved =
-              resolve_pair(x[run_i[m]], y[run_i[m]], x[run_j[m]], y[run_j[m]], diameter);
-          correction[run_i[m]] += moved;
-          correction[run_j[m]] += moved;
-          touched = touched || moved > 0;
-        }
-        continue;
-      }
-      const __m128d dist = _mm_sqrt_pd(dist2);
-      const __m128d half = _mm_mul_pd(half_factor, _mm_sub_pd(diameter2, dist));
-      const __m128d scale = _mm_div_pd(half, dist);
-      const __m128d sx = _mm_mul_pd(dx, scale), sy = _mm_mul_pd(dy, scale);
-      auto pick = [&](__m128d moved, __m128d kept) {
-        return _mm_or_pd(_mm_and_pd(overlap, moved), _mm_andnot_pd(overlap, kept));
-      };
-      const __m128d nxi = pick(_mm_sub_pd(xi, sx), xi), nyi = pick(_mm_sub_pd(yi, sy), yi);
-      const __m128d nxj = pick(_mm_add_pd(xj, sx), xj), nyj = pick(_mm_add_pd(yj, sy), yj);
-      _mm_storel_pd(&x[i0], nxi);
-      _mm_storeh_pd(&x[i1], nxi);
-      _mm_storel_pd(&y[i0], nyi);
-      _mm_storeh_pd(&y[i1], nyi);
-      _mm_storel_pd(&x[j0], nxj);
-      _mm_storeh_pd(&x[j1], nxj);
-      _mm_storel_pd(&y[j0], nyj);
-      _mm_storeh_pd(&y[j1], nyj);
-      const __m128d moved = _mm_and_pd(overlap, half);
-      any = _mm_or_pd(any, overlap);
-      const double m0 = _mm_cvtsd_f64(moved), m1 = _mm_cvtsd_f64(_mm_unpackhi_pd(moved, moved));
-      correction[i0] += m0;
-      correction[j0] += m0;
-      correction[i1] += m1;
-      correction[j1] += m1;
-    }
-#endif
-    for (; k < end; ++k) {
-      const uint32_t i = run_i[k], j = run_j[k];
-      const double moved = resolve_pair(x[i], y[i], x[j], y[j], diameter);
-      correction[i] += moved;
-      correction[j] += moved;
-      touched = touched || moved > 0;
-    }
+  const __m128d half_factor = _mm_set1_pd(0.5), sign = _mm_set1_pd(-0.0);
+  __m128d any = _mm_setzero_pd(), coincident = _mm_setzero_pd();
+  for (size_t k = 0; k < count; k += 2) {
+    double* const pi0 = reinterpret_cast<double*>(points + run_i[k]);
+    double* const pj0 = reinterpret_cast<double*>(points + run_j[k]);
+    double* const pi1 = reinterpret_cast<double*>(points + run_i[k + 1]);
+    double* const pj1 = reinterpret_cast<double*>(points + run_j[k + 1]);
+    const __m128d a0 = _mm_load_pd(pi0), a1 = _mm_load_pd(pi1);
+    const __m128d b0 = _mm_load_pd(pj0), b1 = _mm_load_pd(pj1);
+    const __m128d xi = _mm_unpacklo_pd(a0, a1), yi = _mm_unpackhi_pd(a0, a1);
+    const __m128d xj = _mm_unpacklo_pd(b0, b1), yj = _mm_unpackhi_pd(b0, b1);
+    const __m128d dx = _mm_sub_pd(xj, xi), dy = _mm_sub_pd(yj, yi);
+    const __m128d dist2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));
+    const __m128d overlap = _mm_cmplt_pd(dist2, squared);  // not (dist2 >= diameter²)
+    if (_mm_movemask_pd(overlap) == 0) continue;           // neither pair touches: nothing to do
+    const __m128d dist = _mm_sqrt_pd(dist2);
+    const __m128d half = _mm_mul_pd(half_factor, _mm_sub_pd(diameter2, dist));
+    const __m128d scale = _mm_div_pd(half, dist);
+    const __m128d sx = _mm_mul_pd(dx, scale), sy = _mm_mul_pd(dy, scale);
+    coincident = _mm_or_pd(coincident, _mm_cmpunord_pd(sx, sx));
+    // i moves by −s, j by +s: j subtracts −s (x − (−s) = x + s exactly).
+    const __m128d nxi = _mm_sub_pd(xi, _mm_and_pd(overlap, sx));
+    const __m128d nyi = _mm_sub_pd(yi, _mm_and_pd(overlap, sy));
+    const __m128d nxj = _mm_sub_pd(xj, _mm_and_pd(overlap, _mm_xor_pd(sx, sign)));
+    const __m128d nyj = _mm_sub_pd(yj, _mm_and_pd(overlap, _mm_xor_pd(sy, sign)));
+    _mm_store_pd(pi0, _mm_unpacklo_pd(nxi, nyi));
+    _mm_store_pd(pi1, _mm_unpackhi_pd(nxi, nyi));
+    _mm_store_pd(pj0, _mm_unpacklo_pd(nxj, nyj));
+    _mm_store_pd(pj1, _mm_unpackhi_pd(nxj, nyj));
+    const __m128d moved = _mm_and_pd(overlap, half);
+    any = _mm_or_pd(any, overlap);
+    double* const ci0 = reinterpret_cast<double*>(correction + run_i[k]);
+    double* const ci1 = reinterpret_cast<double*>(correction + run_i[k + 1]);
+    double* const cj0 = reinterpret_cast<double*>(correction + run_j[k]);
+    double* const cj1 = reinterpret_cast<double*>(correction + run_j[k + 1]);
+    const __m128d ci = _mm_add_pd(_mm_loadh_pd(_mm_load_sd(ci0), ci1), moved);
+    _mm_store_sd(ci0, ci);
+    _mm_storeh_pd(ci1, ci);
+    const __m128d cj = _mm_add_pd(_mm_loadh_pd(_mm_load_sd(cj0), cj1), moved);
+    _mm_store_sd(cj0, cj);
+    _mm_storeh_pd(cj1, cj);
   }
-#if defined(__SSE2__)
-  touched = touched || _mm_movemask_pd(any) != 0;
+  if (_mm_movemask_pd(coincident) == 0) return _mm_movemask_pd(any) != 0;
 #endif
+  // Pair by pair (also the rerun after coincident centres, from the positions the pass began
+  // with): the same level order, which is the (i, j) order's result.
+  for (int i = 0; i < n_; ++i) points_[i] = {x_in_[i], y_in_[i]};
+  std::fill(correction_.begin(), correction_.end(), 0.0);
+  bool touched = false;
+  for (size_t k = 0; k < count; ++k) {
+    double* const pi = reinterpret_cast<double*>(points + run_i[k]);
+    double* const pj = reinterpret_cast<double*>(points + run_j[k]);
+    const double moved = resolve_pair(pi[0], pi[1], pj[0], pj[1], diameter);
+    *reinterpret_cast<double*>(correction + run_i[k]) += moved;
+    *reinterpret_cast<double*>(correction + run_j[k]) += moved;
+    touched = touched || moved > 0;
+  }
   return touched;
 }
 
@@ -236,37 +250,19 @@ void ContactSolver::all_pairs(std::span<double> x, std::span<double> y) {
     for (int j = i + 1; j < n_; ++j) resolve_pair(x[i], y[i], x[j], y[j], diameter);
 }
 
-// Maxima in two SSE2 lanes: max is exact, so the order of the comparisons does not matter.
-double ContactSolver::largest_squared_displacement(const double* x, const double* y) const {
-  const double* bx = built_x_.data();
-  const double* by = built_y_.data();
-  int i = 0;
+// Maxima: max is exact, so the order of the comparisons does not matter.
+double ContactSolver::largest_squared_displacement() const {
   double best = 0;
-#if defined(__SSE2__)
-  __m128d lanes = _mm_setzero_pd();
-  for (; i + 2 <= n_; i += 2) {
-    const __m128d dx = _mm_sub_pd(_mm_loadu_pd(x + i), _mm_loadu_pd(bx + i));
-    const __m128d dy = _mm_sub_pd(_mm_loadu_pd(y + i), _mm_loadu_pd(by + i));
-    lanes = _mm_max_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), lanes);
-  }
-  best = std::max(_mm_cvtsd_f64(lanes), _mm_cvtsd_f64(_mm_unpackhi_pd(lanes, lanes)));
-#endif
-  for (; i < n_; ++i) {
-    const double dx = x[i] - bx[i], dy = y[i] - by[i];
+  for (int i = 0; i < n_; ++i) {
+    const double dx = points_[i].x - built_[i].x, dy = points_[i].y - built_[i].y;
     best = std::max(best, dx * dx + dy * dy);
   }
   return best;
 }
 
-double ContactSolver::largest_value(const double* v) const {
-  int i = 0;
+double ContactSolver::largest_correction() const {
   double best = 0;
-#if defined(__SSE2__)
-  __m128d lanes = _mm_setzero_pd();
-  for (; i + 2 <= n_; i += 2) lanes = _mm_max_pd(_mm_loadu_pd(v + i), lanes);
-  best = std::max(_mm_cvtsd_f64(lanes), _mm_cvtsd_f64(_mm_unpackhi_pd(lanes, lanes)));
-#endif
-  for (; i < n_; ++i) best = std::max(best, v[i]);
+  for (int i = 0; i < n_; ++i) best = std::max(best, correction_[2 * static_cast<size_t>(i)]);
   return best;
 }
 
@@ -275,37 +271,41 @@ void ContactSolver::solve(std::span<double> x, std::span<double> y, std::span<co
   if (!fast) {
     all_pairs(x, y);
   } else {
+    x_in_ = x.data();
+    y_in_ = y.data();
+    for (int i = 0; i < n_; ++i) points_[i] = {x[i], y[i]};
     // Unlisted pairs were ≥ 2r + margin apart at the build. Each robot is now at most
     // `largest` from where it was then, and moves during the pass only by the corrections it
     // receives; so two robots i, j close in by at most 2·largest + c_i + c_j.
     double largest2 = 0;
-    if (list_valid_) largest2 = largest_squared_displacement(x.data(), y.data());
+    if (list_valid_) largest2 = largest_squared_displacement();
     double largest = std::sqrt(largest2) * kBoundSlack;
     // Rebuild at two thirds of the margin, leaving a third for this pass's corrections (more
     // than they use outside jams), so that the all-pairs fallback stays rare.
     if (!list_valid_ || 3 * largest >= kMargin) {
-      list_valid_ = build_list(x, y);
+      list_valid_ = build_list();
       largest = 0;
       ++counters.pair_list_rebuilds;
       if (!list_valid_) ++counters.pair_list_overflows;
     }
     bool exact = list_valid_;
     if (exact) {
-      std::copy(x.begin(), x.end(), saved_x_.begin());
-      std::copy(y.begin(), y.end(), saved_y_.begin());
-      const bool touched = listed_pairs(x.data(), y.data());
+      const bool touched = listed_pairs();
       // The largest correction of this pass (taken twice: at least the two largest).
       double most = 0;
       if (touched) {
-        most = largest_value(correction_.data()) * kBoundSlack;
+        most = largest_correction() * kBoundSlack;
         std::fill(correction_.begin(), correction_.end(), 0.0);
       }
       // The bounds only grow during the pass, so if they hold now they held at every pair of
       // it: no unlisted pair touched, and the pass equals the all-pairs pass.
       if (2 * largest + 2 * most >= kMargin * (1.0 - 1e-9)) {
-        std::copy(saved_x_.begin(), saved_x_.end(), x.begin());
-        std::copy(saved_y_.begin(), saved_y_.end(), y.begin());
         exact = false;
+      } else {
+        for (int i = 0; i < n_; ++i) {
+          x[i] = points_[i].x;
+          y[i] = points_[i].y;
+        }
       }
     }
     if (!exact) {

@@ -43,30 +43,38 @@ class ContactSolver {
   void invalidate() { list_valid_ = false; }
 
  private:
+  // A robot's centre as one 16-byte record, so that a pair's two robots are two loads and two
+  // stores in the pass.
+  struct alignas(16) Point {
+    double x, y;
+  };
   void all_pairs(std::span<double> x, std::span<double> y);
-  bool build_list(std::span<const double> x, std::span<const double> y);
+  bool build_list();
   void schedule_levels();
-  // The listed pairs, level by level; returns whether any pair overlapped.
-  bool listed_pairs(double* x, double* y);
-  double largest_squared_displacement(const double* x, const double* y) const;
-  double largest_value(const double* v) const;
+  // The listed pairs in level order on points_; returns whether any pair overlapped.
+  bool listed_pairs();
+  double largest_squared_displacement() const;
+  double largest_correction() const;
 
   int n_ = 0;
   double arena_ = 0, radius_ = 0;
   bool list_valid_ = false;
-  size_t pair_count_ = 0;
+  size_t pair_count_ = 0, run_count_ = 0;
+  // The sub-step's positions during the fast pass, then two sentinels; and where they came from.
+  std::vector<Point> points_;
+  const double *x_in_ = nullptr, *y_in_ = nullptr;
   // Candidate pairs in (i, j) order: robot i's partners j > i, ascending, are
   // partner_[first_[i] .. first_[i + 1]).
   std::vector<uint32_t> first_, partner_;
-  // The same pairs by dependency level: level k is [level_start_[k], level_start_[k + 1]).
-  std::vector<uint32_t> run_i_, run_j_, level_start_;
-  size_t levels_ = 0;
+  // The same pairs in level order, each level padded to even length, as byte offsets of their
+  // two robots into points_ (and correction_, which has the same 16-byte stride).
+  std::vector<uint32_t> run_i_, run_j_;
   std::vector<uint32_t> swept_i_, swept_j_;  // pairs as the sweep finds them (i < j)
-  std::vector<uint32_t> robot_level_, pair_level_;
-  std::vector<uint32_t> by_x_;             // robots sorted by x for the sweep, kept across builds
-  std::vector<double> built_x_, built_y_;  // positions at the last build
-  std::vector<double> saved_x_, saved_y_;  // positions before the pass, for the fallback
-  std::vector<double> correction_;         // per robot: corrections received in this pass
+  std::vector<uint32_t> robot_level_, pair_level_, level_start_;
+  std::vector<uint32_t> by_x_;  // robots sorted by x for the sweep, kept across builds
+  std::vector<Point> built_;    // positions at the last build
+  // Per robot, corrections received in this pass: entry 2·i (16-byte stride, like points_).
+  std::vector<double> correction_;
 };
 
 }  // namespace swarmgrid::sim

@@ -359,6 +359,42 @@ TEST_P(Contacts, SqueezedAgainstTheWallStaysInside) {
   EXPECT_NEAR(kD - (w.x()[1] - w.x()[0]), 0.128, 1e-9);
 }
 
+// Coincident centres in the fast pass: the two-lane pass meets 0·∞ = NaN, reports it, and the
+// sub-step is redone all-pairs from the positions it began with; the result must be the
+// oracle's (which separates them along +x).
+TEST(ContactsFastPath, CoincidentCentresGiveTheOraclesResult) {
+  std::vector<sim::Pose> poses;
+  for (int k = 0; k < 12; ++k) poses.push_back({40 + 7.0 * (k % 4), 40 + 7.0 * (k / 4), 0.3 * k});
+  poses.push_back(poses[5]);  // robot 12 sits exactly on robot 5
+  poses.push_back(poses[9]);  // robot 13 on robot 9
+  sim::Scenario s = simtest::quiet_scenario(2, 7, 150);
+  sim::World fast(s, 1, poses, sim::Engine::fast), oracle(s, 1, poses, sim::Engine::oracle);
+  for (int k = 0; k < 30; ++k) {
+    fast.physics_substep();
+    oracle.physics_substep();
+    ASSERT_TRUE(simtest::same_bits(fast.x(), oracle.x())) << "sub-step " << k;
+    ASSERT_TRUE(simtest::same_bits(fast.y(), oracle.y())) << "sub-step " << k;
+  }
+  EXPECT_GT(fast.counters().contact_fallbacks, 0u);
+  EXPECT_NE(fast.x()[5], fast.x()[12]);
+}
+
+// A crowd with an odd number of pairs in many levels, checked after every sub-step: levels are
+// padded with a sentinel pair, which must never move a robot or count as a correction.
+TEST(ContactsFastPath, PaddedLevelsGiveTheOraclesResult) {
+  sim::Scenario s;
+  s.groups = 3, s.robots_per_group = 17, s.arena = 80;  // 51 robots, 32 % of the floor
+  sim::World fast(s, 9, sim::Engine::fast), oracle(s, 9, sim::Engine::oracle);
+  for (int k = 0; k < 600; ++k) {
+    fast.physics_substep();
+    oracle.physics_substep();
+    ASSERT_TRUE(simtest::same_bits(fast.x(), oracle.x())) << "sub-step " << k;
+    ASSERT_TRUE(simtest::same_bits(fast.y(), oracle.y())) << "sub-step " << k;
+    if (k % 10 == 9) fast.sense(), fast.control(), oracle.sense(), oracle.control();
+  }
+  EXPECT_GT(fast.counters().pair_list_rebuilds, 1u);
+}
+
 INSTANTIATE_TEST_SUITE_P(Engines, Contacts,
                          ::testing::Values(sim::Engine::fast, sim::Engine::oracle),
                          simtest::engine_name);
