@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #if defined(__SSE2__)
@@ -73,6 +74,8 @@ void ContactSolver::init(int robots, double arena, double radius) {
   pair_level_.assign(capacity, 0);
   correction_.assign(2 * (static_cast<size_t>(robots) + 2), 0.0);
   built_.assign(robots, Point{0, 0});
+  sorted_x_.assign(static_cast<size_t>(robots) + 2, std::numeric_limits<double>::infinity());
+  sorted_y_.assign(static_cast<size_t>(robots) + 2, 0.0);
   by_x_.resize(robots);
   std::iota(by_x_.begin(), by_x_.end(), 0u);
 }
@@ -93,24 +96,53 @@ bool ContactSolver::build_list() {
     }
     by_x_[b + 1] = v;
   }
+  // The positions in sweep order, so that two candidates load at once; one padding entry
+  // beyond the last robot ends every sweep (its x is +inf).
+  for (int a = 0; a < n_; ++a) {
+    sorted_x_[a] = p[by_x_[a]].x;
+    sorted_y_[a] = p[by_x_[a]].y;
+  }
   pair_count_ = 0;
   const size_t capacity = partner_.size();
   std::fill(first_.begin(), first_.end(), 0u);
+  auto add = [&](uint32_t i, uint32_t j) {
+    if (pair_count_ == capacity) return false;
+    const uint32_t lo = std::min(i, j), hi = std::max(i, j);
+    swept_i_[pair_count_] = lo;
+    swept_j_[pair_count_] = hi;
+    ++pair_count_;
+    ++first_[lo + 1];
+    return true;
+  };
+  const double* sx = sorted_x_.data();
+  const double* sy = sorted_y_.data();
+  // Which pairs are listed only decides speed, not results: any superset of the pairs closer
+  // than `reach` is exact (see solve).
   for (int a = 0; a < n_; ++a) {
     const uint32_t i = by_x_[a];
-    for (int b = a + 1; b < n_; ++b) {
-      const uint32_t j = by_x_[b];
-      const double dx = p[j].x - p[i].x;
-      if (dx >= reach) break;
-      const double dy = p[j].y - p[i].y;
-      if (dx * dx + dy * dy >= reach2) continue;
-      if (pair_count_ == capacity) return false;
-      const uint32_t lo = std::min(i, j), hi = std::max(i, j);
-      swept_i_[pair_count_] = lo;
-      swept_j_[pair_count_] = hi;
-      ++pair_count_;
-      ++first_[lo + 1];
+    int b = a + 1;
+#if defined(__SSE2__)
+    const __m128d xi = _mm_set1_pd(sx[a]), yi = _mm_set1_pd(sy[a]);
+    const __m128d v_reach = _mm_set1_pd(reach), v_reach2 = _mm_set1_pd(reach2);
+    for (; b < n_; b += 2) {  // sx[n_] is +inf: the second lane of the last pair never passes
+      const __m128d dx = _mm_sub_pd(_mm_loadu_pd(sx + b), xi);
+      const __m128d dy = _mm_sub_pd(_mm_loadu_pd(sy + b), yi);
+      const __m128d near =
+          _mm_and_pd(_mm_cmplt_pd(dx, v_reach),
+                     _mm_cmplt_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), v_reach2));
+      int hits = _mm_movemask_pd(near);
+      if (hits & 1 && !add(i, by_x_[b])) return false;
+      if (hits & 2 && !add(i, by_x_[b + 1])) return false;
+      if (!(_mm_cvtsd_f64(_mm_unpackhi_pd(dx, dx)) < reach)) break;  // sorted: the rest are farther
     }
+#else
+    for (; b < n_; ++b) {
+      const double dx = sx[b] - sx[a];
+      if (dx >= reach) break;
+      const double dy = sy[b] - sy[a];
+      if (dx * dx + dy * dy < reach2 && !add(i, by_x_[b])) return false;
+    }
+#endif
   }
   for (int i = 0; i < n_; ++i) first_[i + 1] += first_[i];
   // Place each pair in its robot's bucket (robot_level_ serves as the fill cursor here).

@@ -22,15 +22,16 @@ double resolve_fixed(double& x, double& y, const Disc& bollard, double robot_rad
 // bound on how far it is from where it was when the list was built (its net displacement, plus
 // the corrections it receives during the pass). While the bounds leave the margin unused no
 // unlisted pair can touch; otherwise the list is rebuilt, or, when the bound was broken during
-// the pass itself, the sub-step's pair pass is redone all-pairs from saved positions.
+// the pass itself, the sub-step's pair pass is redone all-pairs from the positions it began with.
 //
 // The listed pairs are not run in (i, j) order but by dependency level: a pair's level is one
 // more than that of the latest earlier pair (in (i, j) order) that shares a robot with it. Each
 // pair then reads exactly the positions it reads in the (i, j) pass, because the pairs run
 // before it on its robots are the same ones in the same order; pairs of one level share no
 // robot, so their square roots and divisions run side by side (two per SSE2 instruction)
-// instead of one after another. A non-overlapping pair leaves its robots' positions untouched
-// bit for bit (selected, not added as zero), so the result equals the (i, j) pass exactly.
+// instead of one after another. The pass works on a copy of the positions as (x, y) records, so
+// that a robot is one load and one store; a non-overlapping pair subtracts +0, which leaves
+// every coordinate unchanged bit for bit, so the result equals the (i, j) pass exactly.
 class ContactSolver {
  public:
   static constexpr double kMargin = 5.0;  // cm of slack in the candidate list
@@ -71,8 +72,9 @@ class ContactSolver {
   std::vector<uint32_t> run_i_, run_j_;
   std::vector<uint32_t> swept_i_, swept_j_;  // pairs as the sweep finds them (i < j)
   std::vector<uint32_t> robot_level_, pair_level_, level_start_;
-  std::vector<uint32_t> by_x_;  // robots sorted by x for the sweep, kept across builds
-  std::vector<Point> built_;    // positions at the last build
+  std::vector<uint32_t> by_x_;               // robots sorted by x for the sweep, kept across builds
+  std::vector<double> sorted_x_, sorted_y_;  // their positions in that order, then +inf
+  std::vector<Point> built_;                 // positions at the last build
   // Per robot, corrections received in this pass: entry 2·i (16-byte stride, like points_).
   std::vector<double> correction_;
 };
