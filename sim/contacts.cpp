@@ -73,7 +73,8 @@ void ContactSolver::init(int robots, double arena, double radius) {
   robot_level_.assign(robots, 0);
   pair_level_.assign(capacity, 0);
   correction_.assign(2 * (static_cast<size_t>(robots) + 2), 0.0);
-  built_.assign(robots, Point{0, 0});
+  built_x_.assign(robots, 0.0);
+  built_y_.assign(robots, 0.0);
   sorted_x_.assign(static_cast<size_t>(robots) + 2, std::numeric_limits<double>::infinity());
   sorted_y_.assign(static_cast<size_t>(robots) + 2, 0.0);
   by_x_.resize(robots);
@@ -158,7 +159,6 @@ bool ContactSolver::build_list() {
     }
   }
   schedule_levels();
-  std::copy(points_.begin(), points_.begin() + n_, built_.begin());
   return true;
 }
 
@@ -204,10 +204,11 @@ void ContactSolver::schedule_levels() {
 // robot, so their square roots and divisions overlap, and each pair reads exactly the positions
 // it would read in the (i, j) pass. The arithmetic is resolve_pair's, element by element.
 // A pair that does not overlap subtracts +0 from each coordinate, which leaves every double
-// unchanged (x − (+0) = x, also for ±0): no branch depends on the overlap test. Coincident
-// centres (never seen outside hand-built tests) make 0·∞ = NaN in the push; the pass is then
-// redone pair by pair with resolve_pair, from the positions it started with.
-bool ContactSolver::listed_pairs() {
+// unchanged (x − (+0) = x, also for ±0), so no branch depends on one pair's overlap test; two
+// pairs that both miss skip the rest. Coincident centres (never seen outside hand-built tests)
+// make 0·∞ = NaN in the push: the pass reports it, and the sub-step is redone all-pairs (their
+// push of r each would break the margin anyway).
+ContactSolver::Pass ContactSolver::listed_pairs() {
   const double diameter = 2 * radius_;
   char* const points = reinterpret_cast<char*>(points_.data());
   char* const correction = reinterpret_cast<char*>(correction_.data());
@@ -230,7 +231,7 @@ bool ContactSolver::listed_pairs() {
     const __m128d dx = _mm_sub_pd(xj, xi), dy = _mm_sub_pd(yj, yi);
     const __m128d dist2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));
     const __m128d overlap = _mm_cmplt_pd(dist2, squared);  // not (dist2 >= diameter²)
-    if (_mm_movemask_pd(overlap) == 0) continue;           // neither pair touches: nothing to do
+    if (_mm_movemask_pd(overlap) == 0) continue;           // neither pair touches
     const __m128d dist = _mm_sqrt_pd(dist2);
     const __m128d half = _mm_mul_pd(half_factor, _mm_sub_pd(diameter2, dist));
     const __m128d scale = _mm_div_pd(half, dist);
@@ -258,12 +259,9 @@ bool ContactSolver::listed_pairs() {
     _mm_store_sd(cj0, cj);
     _mm_storeh_pd(cj1, cj);
   }
-  if (_mm_movemask_pd(coincident) == 0) return _mm_movemask_pd(any) != 0;
-#endif
-  // Pair by pair (also the rerun after coincident centres, from the positions the pass began
-  // with): the same level order, which is the (i, j) order's result.
-  for (int i = 0; i < n_; ++i) points_[i] = {x_in_[i], y_in_[i]};
-  std::fill(correction_.begin(), correction_.end(), 0.0);
+  if (_mm_movemask_pd(coincident) != 0) return Pass::coincident;
+  return _mm_movemask_pd(any) != 0 ? Pass::touched : Pass::untouched;
+#else
   bool touched = false;
   for (size_t k = 0; k < count; ++k) {
     double* const pi = reinterpret_cast<double*>(points + run_i[k]);
@@ -273,7 +271,8 @@ bool ContactSolver::listed_pairs() {
     *reinterpret_cast<double*>(correction + run_j[k]) += moved;
     touched = touched || moved > 0;
   }
-  return touched;
+  return touched ? Pass::touched : Pass::untouched;
+#endif
 }
 
 void ContactSolver::all_pairs(std::span<double> x, std::span<double> y) {
@@ -282,81 +281,133 @@ void ContactSolver::all_pairs(std::span<double> x, std::span<double> y) {
     for (int j = i + 1; j < n_; ++j) resolve_pair(x[i], y[i], x[j], y[j], diameter);
 }
 
-// Maxima: max is exact, so the order of the comparisons does not matter.
-double ContactSolver::largest_squared_displacement() const {
+// Copies the positions into points_ and returns the largest squared displacement since the
+// last build, two robots per SSE2 instruction (max is exact, so the order does not matter).
+double ContactSolver::load_points(const double* x, const double* y) {
+  const double* bx = built_x_.data();
+  const double* by = built_y_.data();
+  double* out = reinterpret_cast<double*>(points_.data());
+  int i = 0;
   double best = 0;
-  for (int i = 0; i < n_; ++i) {
-    const double dx = points_[i].x - built_[i].x, dy = points_[i].y - built_[i].y;
+#if defined(__SSE2__)
+  __m128d lanes = _mm_setzero_pd();
+  for (; i + 2 <= n_; i += 2) {
+    const __m128d px = _mm_loadu_pd(x + i), py = _mm_loadu_pd(y + i);
+    _mm_store_pd(out + 2 * i, _mm_unpacklo_pd(px, py));
+    _mm_store_pd(out + 2 * i + 2, _mm_unpackhi_pd(px, py));
+    const __m128d dx = _mm_sub_pd(px, _mm_loadu_pd(bx + i));
+    const __m128d dy = _mm_sub_pd(py, _mm_loadu_pd(by + i));
+    lanes = _mm_max_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), lanes);
+  }
+  best = std::max(_mm_cvtsd_f64(lanes), _mm_cvtsd_f64(_mm_unpackhi_pd(lanes, lanes)));
+#endif
+  for (; i < n_; ++i) {
+    points_[i] = {x[i], y[i]};
+    const double dx = x[i] - bx[i], dy = y[i] - by[i];
     best = std::max(best, dx * dx + dy * dy);
   }
   return best;
 }
 
 double ContactSolver::largest_correction() const {
+  const double* c = correction_.data();  // robot i at 2·i; the odd entries stay 0
   double best = 0;
-  for (int i = 0; i < n_; ++i) best = std::max(best, correction_[2 * static_cast<size_t>(i)]);
+#if defined(__SSE2__)
+  __m128d lanes = _mm_setzero_pd();
+  for (int i = 0; i < n_; ++i) lanes = _mm_max_pd(_mm_load_pd(c + 2 * i), lanes);
+  best = std::max(_mm_cvtsd_f64(lanes), _mm_cvtsd_f64(_mm_unpackhi_pd(lanes, lanes)));
+#else
+  for (int i = 0; i < n_; ++i) best = std::max(best, c[2 * i]);
+#endif
   return best;
 }
 
-void ContactSolver::solve(std::span<double> x, std::span<double> y, std::span<const Disc> bollards,
-                          bool fast, Counters& counters) {
-  if (!fast) {
-    all_pairs(x, y);
-  } else {
-    x_in_ = x.data();
-    y_in_ = y.data();
-    for (int i = 0; i < n_; ++i) points_[i] = {x[i], y[i]};
-    // Unlisted pairs were ≥ 2r + margin apart at the build. Each robot is now at most
-    // `largest` from where it was then, and moves during the pass only by the corrections it
-    // receives; so two robots i, j close in by at most 2·largest + c_i + c_j.
-    double largest2 = 0;
-    if (list_valid_) largest2 = largest_squared_displacement();
-    double largest = std::sqrt(largest2) * kBoundSlack;
-    // Rebuild at two thirds of the margin, leaving a third for this pass's corrections (more
-    // than they use outside jams), so that the all-pairs fallback stays rare.
-    if (!list_valid_ || 3 * largest >= kMargin) {
-      list_valid_ = build_list();
-      largest = 0;
-      ++counters.pair_list_rebuilds;
-      if (!list_valid_) ++counters.pair_list_overflows;
-    }
-    bool exact = list_valid_;
-    if (exact) {
-      const bool touched = listed_pairs();
-      // The largest correction of this pass (taken twice: at least the two largest).
-      double most = 0;
-      if (touched) {
-        most = largest_correction() * kBoundSlack;
-        std::fill(correction_.begin(), correction_.end(), 0.0);
-      }
-      // The bounds only grow during the pass, so if they hold now they held at every pair of
-      // it: no unlisted pair touched, and the pass equals the all-pairs pass.
-      if (2 * largest + 2 * most >= kMargin * (1.0 - 1e-9)) {
-        exact = false;
-      } else {
-        for (int i = 0; i < n_; ++i) {
-          x[i] = points_[i].x;
-          y[i] = points_[i].y;
-        }
-      }
-    }
-    if (!exact) {
-      ++counters.contact_fallbacks;
-      all_pairs(x, y);
-      list_valid_ = false;  // rebuild from the corrected positions on the next sub-step
-    }
-  }
+// The end of a sub-step: robots against the bollards, then the walls (a robot never ends a
+// sub-step inside a wall), on plain arrays (the oracle, the fallback) or on points_.
+void ContactSolver::bollards_and_walls(std::span<double> x, std::span<double> y,
+                                       std::span<const Disc> bollards) const {
   if (!bollards.empty()) {
     for (int i = 0; i < n_; ++i)
       for (const Disc& b : bollards) resolve_fixed(x[i], y[i], b, radius_);
   }
-  // A robot never ends a sub-step inside a wall.
   const double lo = radius_, hi = arena_ - radius_;
   for (int i = 0; i < n_; ++i) {
     const double cx = std::clamp(x[i], lo, hi), cy = std::clamp(y[i], lo, hi);
     x[i] = cx;
     y[i] = cy;
   }
+}
+
+// The same on points_, then back into x and y. std::clamp(v, lo, hi) is max(v, lo), then
+// min(·, hi): both pick the bound only when v is beyond it (a position equal to a bound is
+// that bound's double, as lo and hi are positive).
+void ContactSolver::store_points(std::span<double> x, std::span<double> y,
+                                 std::span<const Disc> bollards) {
+  if (!bollards.empty()) {
+    for (int i = 0; i < n_; ++i)
+      for (const Disc& b : bollards) resolve_fixed(points_[i].x, points_[i].y, b, radius_);
+  }
+  const double lo = radius_, hi = arena_ - radius_;
+#if defined(__SSE2__)
+  const __m128d v_lo = _mm_set1_pd(lo), v_hi = _mm_set1_pd(hi);
+  const double* in = reinterpret_cast<const double*>(points_.data());
+  for (int i = 0; i < n_; ++i) {
+    const __m128d p = _mm_min_pd(_mm_max_pd(_mm_load_pd(in + 2 * i), v_lo), v_hi);
+    _mm_store_sd(&x[i], p);
+    _mm_storeh_pd(&y[i], p);
+  }
+#else
+  for (int i = 0; i < n_; ++i) {
+    x[i] = std::clamp(points_[i].x, lo, hi);
+    y[i] = std::clamp(points_[i].y, lo, hi);
+  }
+#endif
+}
+
+void ContactSolver::solve(std::span<double> x, std::span<double> y, std::span<const Disc> bollards,
+                          bool fast, Counters& counters) {
+  if (!fast) {
+    all_pairs(x, y);
+    bollards_and_walls(x, y, bollards);
+    return;
+  }
+  // Unlisted pairs were ≥ 2r + margin apart at the build. Each robot is now at most `largest`
+  // from where it was then, and moves during the pass only by the corrections it receives; so
+  // two robots i, j close in by at most 2·largest + c_i + c_j.
+  const double largest2 = load_points(x.data(), y.data());
+  double largest = list_valid_ ? std::sqrt(largest2) * kBoundSlack : 0.0;
+  // Rebuild at two thirds of the margin, leaving a third for this pass's corrections (more
+  // than they use outside jams), so that the all-pairs fallback stays rare.
+  if (!list_valid_ || 3 * largest >= kMargin) {
+    list_valid_ = build_list();
+    if (list_valid_) {
+      std::copy(x.begin(), x.end(), built_x_.begin());
+      std::copy(y.begin(), y.end(), built_y_.begin());
+    }
+    largest = 0;
+    ++counters.pair_list_rebuilds;
+    if (!list_valid_) ++counters.pair_list_overflows;
+  }
+  if (list_valid_) {
+    const Pass pass = listed_pairs();
+    // The largest correction of this pass (taken twice: at least the two largest).
+    double most = 0;
+    if (pass != Pass::untouched) {
+      most = largest_correction() * kBoundSlack;
+      std::fill(correction_.begin(), correction_.end(), 0.0);
+    }
+    // The bounds only grow during the pass, so if they hold now they held at every pair of
+    // it: no unlisted pair touched, and the pass equals the all-pairs pass.
+    if (pass != Pass::coincident && 2 * largest + 2 * most < kMargin * (1.0 - 1e-9)) {
+      store_points(x, y, bollards);
+      return;
+    }
+  }
+  // x and y still hold the positions the pass began with.
+  ++counters.contact_fallbacks;
+  all_pairs(x, y);
+  bollards_and_walls(x, y, bollards);
+  list_valid_ = false;  // rebuild from the corrected positions on the next sub-step
 }
 
 }  // namespace swarmgrid::sim

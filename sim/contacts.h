@@ -52,18 +52,22 @@ class ContactSolver {
   void all_pairs(std::span<double> x, std::span<double> y);
   bool build_list();
   void schedule_levels();
-  // The listed pairs in level order on points_; returns whether any pair overlapped.
-  bool listed_pairs();
-  double largest_squared_displacement() const;
+  // The listed pairs in level order on points_: whether any pair overlapped, or met coincident
+  // centres (then points_ is not the pass's result).
+  enum class Pass { untouched, touched, coincident };
+  Pass listed_pairs();
+  double load_points(const double* x, const double* y);
   double largest_correction() const;
+  void bollards_and_walls(std::span<double> x, std::span<double> y,
+                          std::span<const Disc> bollards) const;
+  void store_points(std::span<double> x, std::span<double> y, std::span<const Disc> bollards);
 
   int n_ = 0;
   double arena_ = 0, radius_ = 0;
   bool list_valid_ = false;
   size_t pair_count_ = 0, run_count_ = 0;
-  // The sub-step's positions during the fast pass, then two sentinels; and where they came from.
+  // The sub-step's positions during the fast pass, then two sentinels.
   std::vector<Point> points_;
-  const double *x_in_ = nullptr, *y_in_ = nullptr;
   // Candidate pairs in (i, j) order: robot i's partners j > i, ascending, are
   // partner_[first_[i] .. first_[i + 1]).
   std::vector<uint32_t> first_, partner_;
@@ -74,7 +78,7 @@ class ContactSolver {
   std::vector<uint32_t> robot_level_, pair_level_, level_start_;
   std::vector<uint32_t> by_x_;               // robots sorted by x for the sweep, kept across builds
   std::vector<double> sorted_x_, sorted_y_;  // their positions in that order, then +inf
-  std::vector<Point> built_;                 // positions at the last build
+  std::vector<double> built_x_, built_y_;    // positions at the last build
   // Per robot, corrections received in this pass: entry 2·i (16-byte stride, like points_).
   std::vector<double> correction_;
 };
